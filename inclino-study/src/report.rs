@@ -1,0 +1,723 @@
+//! Tables: the stdout summary, `results.csv`, the Markdown report, and the cost join.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::data::Recording;
+use crate::metrics::RunStats;
+use crate::study::{form_name, JobResult, Method, Precision, Variant, W_SWEEP};
+use inclino::Form;
+
+/// The header of `results.csv` (fixed by issue 5).
+pub const CSV_HEADER: &str = "trial,precision,form,options,rmse_moving_deg,max_moving_deg,rmse_all_deg,dev_vs_f64_rms_deg,dev_vs_f64_max_deg,fallback_steps";
+
+/// Name of the pooled rows.
+pub const POOLED: &str = "all";
+
+/// One line of results: a method on a recording (or pooled).
+#[derive(Clone, Debug)]
+pub struct Line {
+    /// Recording name, or [`POOLED`].
+    pub trial: String,
+    /// The method.
+    pub method: Method,
+    /// Its statistics, or why it did not run.
+    pub stats: Result<RunStats, String>,
+}
+
+/// Everything a report is made from.
+pub struct Outcome {
+    /// The recordings studied.
+    pub recs: Vec<Recording>,
+    /// Per-recording lines followed by pooled lines.
+    pub lines: Vec<Line>,
+    /// Raw job results (for series).
+    pub results: Vec<JobResult>,
+    /// Inputs used and skipped, for the report.
+    pub inputs: Vec<String>,
+    /// The command line that produced it.
+    pub command: String,
+    /// The cost table, if found.
+    pub cost: CostTable,
+    /// Worker threads used, and the wall time of the runs.
+    pub threads: usize,
+    /// Seconds spent in the runs.
+    pub seconds: f64,
+}
+
+/// `target/cost/cost.csv` as read (or why not).
+#[derive(Clone, Debug, Default)]
+pub struct CostTable {
+    /// Path looked at.
+    pub path: String,
+    /// Rows: chip, precision, mode, metric, per_step, flash_bytes, ram_bytes.
+    pub rows: Vec<[String; 7]>,
+    /// Why there are no rows, if there are none.
+    pub missing: Option<String>,
+}
+
+/// The cost-table header the MCU harness writes.
+pub const COST_HEADER: &str = "chip,precision,mode,metric,per_step,flash_bytes,ram_bytes";
+
+/// Reads the cost table; a missing or malformed file is reported, not an error.
+pub fn read_cost(path: &Path) -> CostTable {
+    let mut t = CostTable {
+        path: path.display().to_string(),
+        ..CostTable::default()
+    };
+    let text = match std::fs::read_to_string(path) {
+        Ok(s) => s,
+        Err(e) => {
+            t.missing = Some(format!("not found ({e})"));
+            return t;
+        }
+    };
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or("").trim();
+    if header != COST_HEADER {
+        t.missing = Some(format!(
+            "unexpected header {header:?} (expected {COST_HEADER:?})"
+        ));
+        return t;
+    }
+    for l in lines.filter(|l| !l.trim().is_empty()) {
+        let c: Vec<&str> = l.split(',').map(str::trim).collect();
+        if c.len() == 7 {
+            t.rows.push([0, 1, 2, 3, 4, 5, 6].map(|i| c[i].to_owned()));
+        }
+    }
+    if t.rows.is_empty() {
+        t.missing = Some("no rows".into());
+    }
+    t
+}
+
+/// Builds per-recording and pooled lines from job results (in job order).
+pub fn lines(recs: &[Recording], results: &[JobResult]) -> Vec<Line> {
+    let mut out: Vec<Line> = results
+        .iter()
+        .map(|r| Line {
+            trial: recs[r.job.rec].name.clone(),
+            method: r.job.method,
+            stats: r.stats.clone(),
+        })
+        .collect();
+    let pooled_recs: Vec<usize> = (0..recs.len()).filter(|&i| recs[i].pooled).collect();
+    if pooled_recs.len() > 1 {
+        let mut methods: Vec<Method> = Vec::new();
+        for r in results {
+            if !methods.contains(&r.job.method) {
+                methods.push(r.job.method);
+            }
+        }
+        for m in methods {
+            let mut acc = RunStats::default();
+            let mut failure = None;
+            for r in results
+                .iter()
+                .filter(|r| r.job.method == m && pooled_recs.contains(&r.job.rec))
+            {
+                match &r.stats {
+                    Ok(s) => acc.merge(s),
+                    Err(e) => failure = Some(e.clone()),
+                }
+            }
+            out.push(Line {
+                trial: POOLED.into(),
+                method: m,
+                stats: failure.map_or(Ok(acc), Err),
+            });
+        }
+    }
+    out
+}
+
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.4}")
+    } else {
+        String::new()
+    }
+}
+
+fn opt_num(x: Option<f64>) -> String {
+    x.map_or(String::new(), num)
+}
+
+/// `results.csv` text.
+pub fn results_csv(lines: &[Line]) -> String {
+    let mut s = String::from(CSV_HEADER);
+    s.push('\n');
+    for l in lines {
+        let (a, b, c, d, e, f) = match &l.stats {
+            Ok(st) => (
+                num(st.moving.rms()),
+                num(st.moving.max()),
+                num(st.all.rms()),
+                opt_num(st.dev.map(|d| d.rms())),
+                opt_num(st.dev.map(|d| d.max())),
+                st.fallback_steps.map_or(String::new(), |n| n.to_string()),
+            ),
+            Err(_) => Default::default(),
+        };
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{a},{b},{c},{d},{e},{f}",
+            l.trial,
+            l.method.precision(),
+            l.method.form(),
+            l.method.options()
+        );
+    }
+    s
+}
+
+/// Looks a line up.
+pub fn find<'a>(lines: &'a [Line], trial: &str, method: &Method) -> Option<&'a Line> {
+    lines
+        .iter()
+        .find(|l| l.trial == trial && l.method == *method)
+}
+
+fn cell(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Markdown row cells for a line: RMSE moving, max moving, RMSE all, dev RMS, dev max,
+/// fallback steps.
+fn metric_cells(l: Option<&Line>) -> Vec<String> {
+    match l.map(|l| &l.stats) {
+        Some(Ok(st)) => vec![
+            cell(st.moving.rms(), 3),
+            cell(st.moving.max(), 2),
+            cell(st.all.rms(), 3),
+            st.dev.map_or("–".into(), |d| dev_cell(d.rms())),
+            st.dev.map_or("–".into(), |d| dev_cell(d.max())),
+            st.fallback_steps.map_or("–".into(), |n| n.to_string()),
+        ],
+        Some(Err(e)) => {
+            let mut v = vec![format!("rejected: {e}")];
+            v.extend(std::iter::repeat_n("–".to_string(), 5));
+            v
+        }
+        None => vec!["–".to_string(); 6],
+    }
+}
+
+fn dev_cell(x: f64) -> String {
+    if !x.is_finite() {
+        "–".into()
+    } else if x == 0.0 {
+        "0".into()
+    } else if x < 0.001 {
+        format!("{x:.1e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+fn md_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
+    let _ = writeln!(out, "| {} |", header.join(" | "));
+    let _ = writeln!(
+        out,
+        "|{}",
+        header.iter().map(|_| "---|").collect::<String>()
+    );
+    for r in rows {
+        let _ = writeln!(out, "| {} |", r.join(" | "));
+    }
+    out.push('\n');
+}
+
+const METRIC_HEADER: [&str; 6] = [
+    "RMSE moving (°)",
+    "max moving (°)",
+    "RMSE all (°)",
+    "dev vs f64 RMS (°)",
+    "dev vs f64 max (°)",
+    "fallback steps",
+];
+
+/// Trials in report order: the recordings, then the pooled rows if any.
+fn trials(o: &Outcome) -> Vec<String> {
+    let mut v: Vec<String> = o.recs.iter().map(|r| r.name.clone()).collect();
+    if o.lines.iter().any(|l| l.trial == POOLED) {
+        v.push(POOLED.into());
+    }
+    v
+}
+
+fn precisions_in(o: &Outcome) -> Vec<Precision> {
+    Precision::ALL
+        .into_iter()
+        .filter(|p| {
+            o.lines
+                .iter()
+                .any(|l| matches!(l.method, Method::Inclino(q, _) if q == *p))
+        })
+        .collect()
+}
+
+fn article_table(o: &Outcome, trial: &str) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    for form in [Form::SinTan, Form::CotSec] {
+        for p in precisions_in(o) {
+            let m = Method::Inclino(p, Variant::ARTICLE.with_form(form));
+            let mut r = vec![p.name().to_string(), form_name(form).to_string()];
+            r.extend(metric_cells(find(&o.lines, trial, &m)));
+            rows.push(r);
+        }
+    }
+    rows
+}
+
+fn peer_table(o: &Outcome, trial: &str) -> Vec<Vec<String>> {
+    o.lines
+        .iter()
+        .filter(|l| l.trial == trial && matches!(l.method, Method::Peer(_)))
+        .map(|l| {
+            let mut r = vec![l.method.form().to_string(), l.method.options()];
+            let c = metric_cells(Some(l));
+            r.extend(c.into_iter().take(3));
+            r
+        })
+        .collect()
+}
+
+/// Best weight of the sweep for a precision and trial: (w, RMSE moving).
+pub fn best_w(lines: &[Line], trial: &str, p: Precision) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64)> = None;
+    for w in W_SWEEP {
+        let m = Method::Inclino(p, Variant::ARTICLE.with_w(w));
+        if let Some(Line { stats: Ok(st), .. }) = find(lines, trial, &m) {
+            let e = st.moving.rms();
+            if e.is_finite() && best.is_none_or(|(_, b)| e < b) {
+                best = Some((w, e));
+            }
+        }
+    }
+    best
+}
+
+fn dt_of(o: &Outcome, trial: &str) -> Option<f64> {
+    o.recs
+        .iter()
+        .find(|r| r.name == trial)
+        .map(|r| r.dt)
+        .or_else(|| o.recs.iter().find(|r| r.pooled).map(|r| r.dt))
+}
+
+/// The text table printed on stdout (the article configuration, peers, best wGyro).
+pub fn stdout_table(o: &Outcome, full: bool) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<44} {:<7} {:<15} {:<22} {:>9} {:>8} {:>9} {:>10} {:>10} {:>8}",
+        "trial",
+        "prec",
+        "form",
+        "options",
+        "rmse_mov",
+        "max_mov",
+        "rmse_all",
+        "dev_rms",
+        "dev_max",
+        "fallback"
+    );
+    let show = |l: &Line| -> bool {
+        full || match l.method {
+            Method::Inclino(_, v) => {
+                v == Variant::ARTICLE || v == Variant::ARTICLE.with_form(Form::CotSec)
+            }
+            Method::Peer(p) => matches!(
+                p,
+                crate::peers::Peer::Madgwick { beta: 0.1 }
+                    | crate::peers::Peer::Mahony { kp: 0.5, ki: 0.0 }
+                    | crate::peers::Peer::AccelOnly
+                    | crate::peers::Peer::GyroOnly
+            ),
+        }
+    };
+    for t in trials(o) {
+        for l in o.lines.iter().filter(|l| l.trial == t && show(l)) {
+            let c = match &l.stats {
+                Ok(st) => format!(
+                    "{:>9} {:>8} {:>9} {:>10} {:>10} {:>8}",
+                    cell(st.moving.rms(), 3),
+                    cell(st.moving.max(), 2),
+                    cell(st.all.rms(), 3),
+                    st.dev.map_or("-".into(), |d| dev_cell(d.rms())),
+                    st.dev.map_or("-".into(), |d| dev_cell(d.max())),
+                    st.fallback_steps.map_or("-".into(), |n| n.to_string())
+                ),
+                Err(e) => format!("rejected: {e}"),
+            };
+            let _ = writeln!(
+                s,
+                "{:<44} {:<7} {:<15} {:<22} {c}",
+                l.trial,
+                l.method.precision(),
+                l.method.form(),
+                l.method.options()
+            );
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(
+        s,
+        "best wGyro (form A, no trapezoid, rz 0.01) by RMSE over moving rows:"
+    );
+    for t in trials(o) {
+        let dt = dt_of(o, &t).unwrap_or(f64::NAN);
+        let mut parts = Vec::new();
+        for p in precisions_in(o) {
+            if let Some((w, e)) = best_w(&o.lines, &t, p) {
+                parts.push(format!(
+                    "{} w={w} (tau={:.3} s) {e:.3}°",
+                    p.name(),
+                    dt * (1.0 + w)
+                ));
+            }
+        }
+        let _ = writeln!(s, "  {t}: {}", parts.join("; "));
+    }
+    s
+}
+
+/// The saturation counts of a recording: rows where a gyro component exceeds 8 rad/s, and
+/// where an accelerometer component exceeds 8 g (the range of the I4Fxx formats).
+pub fn saturation_counts(r: &Recording) -> (usize, usize, f64, f64) {
+    let gy = r
+        .rows
+        .iter()
+        .filter(|x| x.gyr.iter().any(|v| v.abs() > 8.0))
+        .count();
+    let ac = r
+        .rows
+        .iter()
+        .filter(|x| x.acc.iter().any(|v| v.abs() > 8.0))
+        .count();
+    let gmax = r
+        .rows
+        .iter()
+        .flat_map(|x| x.gyr)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let amax = r
+        .rows
+        .iter()
+        .flat_map(|x| x.acc)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    (gy, ac, gmax, amax)
+}
+
+/// The Markdown report. `plots_rel` is the directory of the plots relative to the report
+/// (None: no plots written).
+pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# inclino accuracy study\n");
+    let _ = writeln!(
+        s,
+        "Generated by `inclino-study` from a real run; do not edit by hand. Regenerate with:\n\n```sh\n{}\n```\n",
+        o.command
+    );
+    let _ = writeln!(
+        s,
+        "{} runs on {} worker threads, {:.1} s.\n",
+        o.results.len(),
+        o.threads,
+        o.seconds
+    );
+    let _ = writeln!(s, "## Inputs\n");
+    for i in &o.inputs {
+        let _ = writeln!(s, "- {i}");
+    }
+    let _ = writeln!(s);
+    md_table(
+        &mut s,
+        &[
+            "recording",
+            "rows",
+            "with truth",
+            "moving with truth",
+            "dt (s)",
+            "max abs gyr (rad/s)",
+            "rows with a gyr component beyond ±8 rad/s",
+            "max abs acc (g)",
+            "rows with an acc component beyond ±8 g",
+        ],
+        &o.recs
+            .iter()
+            .map(|r| {
+                let (gy, ac, gmax, amax) = saturation_counts(r);
+                vec![
+                    r.name.clone(),
+                    r.rows.len().to_string(),
+                    r.rows_with_truth().to_string(),
+                    r.moving_rows_with_truth().to_string(),
+                    format!("{:.7}", r.dt),
+                    format!("{gmax:.2}"),
+                    gy.to_string(),
+                    format!("{amax:.2}"),
+                    ac.to_string(),
+                ]
+            })
+            .collect::<Vec<_>>(),
+    );
+    if o.recs
+        .iter()
+        .any(|r| r.name.starts_with("08") || r.name.contains("excerpt"))
+    {
+        let _ = writeln!(
+            s,
+            "The I4F28 and I4F12 formats hold ±8: accelerometer and gyro components beyond ±8 g and \
+             ±8 rad/s saturate on conversion (`Scalar::from_f64` saturates). The rows counted above \
+             are where that happens; the tables below measure what it does.\n"
+        );
+    }
+    let _ = writeln!(s, "## What is measured\n");
+    let _ = writeln!(
+        s,
+        "- **Inclination error**: the angle between the estimated up vector (`Output::rest`) and the \
+         ground-truth up (`gt_up`), computed as atan2(‖a×b‖, a·b), in degrees. *RMSE moving* and \
+         *max moving* are over the rows with moving = 1 and truth; *RMSE all* over every row with \
+         truth. An estimate that is not a finite direction would count as 180°.\n\
+         - **dev vs f64**: the angle between a precision's estimate and the f64 estimate of the same \
+         configuration, on every row (RMS and max, degrees): pure numeric error, independent of \
+         the truth.\n\
+         - **fallback steps**: steps where the estimator took the Rz ≈ 0 fallback \
+         (`Output::fallback`).\n\
+         - Every estimator, inclino and the peers alike, starts from the first accelerometer \
+         sample's direction; the accelerometer is given in g (BROAD's m/s² / 9.80665), the gyro \
+         in rad/s, with inclino's default axis map RateAxz = −gyr_y, RateAyz = +gyr_x.\n\
+         - Configurations: precision (f64, f32, I16F16, I4F28, I4F12) × form (SinTan = article \
+         form A, CotSec = form B) × trapezoid (off/on) × fallback threshold rz (0.01, 0.1) at \
+         wGyro 10, and a wGyro sweep ({}) in form A without trapezoid at rz 0.01. *all* rows pool \
+         the squared errors of every recording {}.\n",
+        W_SWEEP.map(|w| w.to_string()).join(", "),
+        if o.recs.iter().any(|r| !r.pooled) {
+            "except the embedded excerpt (it is part of trial 08, already counted)"
+        } else {
+            "studied"
+        }
+    );
+
+    let tr = trials(o);
+    let mut header = vec!["precision", "form"];
+    header.extend(METRIC_HEADER);
+    if tr.iter().any(|t| t == POOLED) {
+        let _ = writeln!(
+            s,
+            "## Overall (pooled): the article's configuration (wGyro 10, no trapezoid, rz 0.01)\n"
+        );
+        md_table(&mut s, &header, &article_table(o, POOLED));
+    }
+    let _ = writeln!(s, "## Per recording: the article's configuration\n");
+    for t in tr.iter().filter(|t| *t != POOLED) {
+        let _ = writeln!(s, "### {t}\n");
+        md_table(&mut s, &header, &article_table(o, t));
+    }
+
+    let _ = writeln!(s, "## Peers (f64), same metric\n");
+    let _ = writeln!(
+        s,
+        "Madgwick and Mahony from the `ahrs` crate (0.8, `update_imu`, sample period = the \
+         recording's; the crate's defaults are beta 0.1 and kp 0.5, ki 0), started from the first \
+         accelerometer direction; a zero accelerometer sample falls back to `update_gyro`. \
+         *accel-only*: the normalised accelerometer. *gyro-only*: exact integration of \
+         dR/dt = −ω × R from the first accelerometer direction.\n"
+    );
+    for t in &tr {
+        let _ = writeln!(s, "### {t}\n");
+        md_table(
+            &mut s,
+            &[
+                "method",
+                "parameters",
+                "RMSE moving (°)",
+                "max moving (°)",
+                "RMSE all (°)",
+            ],
+            &peer_table(o, t),
+        );
+    }
+
+    let _ = writeln!(
+        s,
+        "## Options: trapezoid rule and fallback threshold (wGyro 10)\n"
+    );
+    let opt_trial = if tr.iter().any(|t| t == POOLED) {
+        POOLED.to_string()
+    } else {
+        tr.first().cloned().unwrap_or_default()
+    };
+    let _ = writeln!(s, "Recording: {opt_trial}.\n");
+    let mut rows = Vec::new();
+    for p in precisions_in(o) {
+        for v in crate::study::grid() {
+            let m = Method::Inclino(p, v);
+            let mut r = vec![p.name().to_string(), form_name(v.form).into(), v.options()];
+            r.extend(metric_cells(find(&o.lines, &opt_trial, &m)));
+            rows.push(r);
+        }
+    }
+    let mut h = vec!["precision", "form", "options"];
+    h.extend(METRIC_HEADER);
+    md_table(&mut s, &h, &rows);
+
+    let _ = writeln!(s, "## wGyro sweep\n");
+    let _ = writeln!(
+        s,
+        "Form A, no trapezoid, rz 0.01. Best weight by RMSE over the moving rows, with the \
+         equivalent time constant τ = dt·(1 + wGyro), and the RMSE at the article's wGyro 10.\n"
+    );
+    let mut h: Vec<String> = vec!["precision".into()];
+    h.extend(tr.iter().cloned());
+    let mut rows = Vec::new();
+    for p in precisions_in(o) {
+        let mut r = vec![p.name().to_string()];
+        for t in &tr {
+            let dt = dt_of(o, t).unwrap_or(f64::NAN);
+            let at10 = find(&o.lines, t, &Method::Inclino(p, Variant::ARTICLE))
+                .and_then(|l| l.stats.as_ref().ok())
+                .map_or(f64::NAN, |st| st.moving.rms());
+            r.push(match best_w(&o.lines, t, p) {
+                Some((w, e)) => format!(
+                    "w = {w} (τ = {:.3} s): {e:.3}° (w = 10: {})",
+                    dt * (1.0 + w),
+                    cell(at10, 3)
+                ),
+                None => "–".into(),
+            });
+        }
+        rows.push(r);
+    }
+    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
+    md_table(&mut s, &hr, &rows);
+    let _ = writeln!(s, "RMSE over moving rows (°) against wGyro:\n");
+    for p in precisions_in(o) {
+        let _ = writeln!(s, "{}:\n", p.name());
+        let mut h: Vec<String> = vec!["wGyro".into(), "τ (s)".into()];
+        h.extend(tr.iter().cloned());
+        let dt = o.recs.first().map_or(f64::NAN, |r| r.dt);
+        let rows: Vec<Vec<String>> = W_SWEEP
+            .iter()
+            .map(|&w| {
+                let mut r = vec![w.to_string(), format!("{:.4}", dt * (1.0 + w))];
+                for t in &tr {
+                    let l = find(&o.lines, t, &Method::Inclino(p, Variant::ARTICLE.with_w(w)));
+                    r.push(match l.map(|l| &l.stats) {
+                        Some(Ok(st)) => cell(st.moving.rms(), 3),
+                        Some(Err(e)) => format!("rejected: {e}"),
+                        None => "–".into(),
+                    });
+                }
+                r
+            })
+            .collect();
+        let hr: Vec<&str> = h.iter().map(String::as_str).collect();
+        md_table(&mut s, &hr, &rows);
+    }
+
+    let _ = writeln!(s, "## Accuracy beside cost\n");
+    let acc_trial = if tr.iter().any(|t| t == POOLED) {
+        POOLED.to_string()
+    } else {
+        tr.first().cloned().unwrap_or_default()
+    };
+    match &o.cost.missing {
+        Some(why) => {
+            let _ = writeln!(
+                s,
+                "No cost data: `{}` {why}. Run the MCU cycle harness (mcu/) to produce it, then rerun \
+                 this command to see cycles per step beside accuracy.\n",
+                o.cost.path
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "Cost from `{}` (the MCU cycle harness), accuracy on {acc_trial} with wGyro 10, no \
+                 trapezoid, rz 0.01 (form = the cost row's mode when that names a form, else SinTan).\n",
+                o.cost.path
+            );
+            let rows: Vec<Vec<String>> = o
+                .cost
+                .rows
+                .iter()
+                .map(|c| {
+                    let form = if c[2].eq_ignore_ascii_case("CotSec") {
+                        Form::CotSec
+                    } else {
+                        Form::SinTan
+                    };
+                    let line = Precision::parse(&c[1]).and_then(|p| {
+                        find(
+                            &o.lines,
+                            &acc_trial,
+                            &Method::Inclino(p, Variant::ARTICLE.with_form(form)),
+                        )
+                    });
+                    let (e, d) = match line.map(|l| &l.stats) {
+                        Some(Ok(st)) => (
+                            cell(st.moving.rms(), 3),
+                            st.dev.map_or("0 (reference)".into(), |d| dev_cell(d.rms())),
+                        ),
+                        _ => ("–".into(), "–".into()),
+                    };
+                    let mut r = c.to_vec();
+                    r.push(e);
+                    r.push(d);
+                    r
+                })
+                .collect();
+            md_table(
+                &mut s,
+                &[
+                    "chip",
+                    "precision",
+                    "mode",
+                    "metric",
+                    "per step",
+                    "flash (B)",
+                    "RAM (B)",
+                    "RMSE moving (°)",
+                    "dev vs f64 RMS (°)",
+                ],
+                &rows,
+            );
+        }
+    }
+
+    if let Some(rel) = plots_rel {
+        let _ = writeln!(s, "## Plots\n");
+        let _ = writeln!(
+            s,
+            "![RMSE over moving rows against precision]({rel}/error_vs_precision.svg)\n\n\
+             ![Deviation from f64 against precision]({rel}/deviation_vs_precision.svg)\n\n\
+             ![wGyro sweep, f64]({rel}/wgyro_sweep.svg)\n"
+        );
+        for r in &o.recs {
+            let _ = writeln!(
+                s,
+                "![Error over time, {}]({rel}/{})\n",
+                r.name,
+                crate::plot::time_plot_name(&r.name)
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "All numbers of every configuration are in `results.csv` (header `{CSV_HEADER}`).\n"
+    );
+    let _ = writeln!(
+        s,
+        "Data: BROAD, the Berlin Robust Orientation Estimation Assessment Dataset: D. Laidig, \
+         M. Caruso, A. Cereatti, T. Seel, \"BROAD—A Benchmark for Robust Inertial Orientation \
+         Estimation\", Data 6(7):72, 2021, doi:10.3390/data6070072, CC-BY-4.0."
+    );
+    s
+}

@@ -1,0 +1,136 @@
+//! The command end to end: errors name the file and line and leave `--out` untouched; a good
+//! run writes exactly the promised files.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::process::Command;
+
+const HEADER: &str = "t_s,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,gt_qw,gt_qx,gt_qy,gt_qz,gt_up_x,gt_up_y,gt_up_z,moving";
+
+fn tool() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_inclino-study"))
+}
+
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_malformed_row_names_file_and_line_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bad = tmp.path().join("bad.csv");
+    let row = "0.000000,0,0,9.8,0,0,0,1,0,0,0,0,0,1,0";
+    std::fs::write(
+        &bad,
+        format!("{HEADER}\n{row}\n0.0035,0,0,nine,0,0,0,1,0,0,0,0,0,1,1\n{row}\n"),
+    )
+    .unwrap();
+    // An --out directory that does not exist yet, and one that holds an older result.
+    let fresh = tmp.path().join("fresh");
+    let old = tmp.path().join("old");
+    std::fs::create_dir(&old).unwrap();
+    std::fs::write(old.join("results.csv"), "previous\n").unwrap();
+    for out in [&fresh, &old] {
+        let o = tool()
+            .arg("--no-embedded")
+            .arg("--data")
+            .arg(&bad)
+            .arg("--out")
+            .arg(out)
+            .arg("--report")
+            .arg(tmp.path().join("REPORT.md"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        let want = format!("{}:3:", bad.display());
+        assert!(err.contains(&want), "stderr {err:?} should name {want}");
+        assert!(err.contains("acc_z"), "{err}");
+    }
+    assert!(!fresh.exists());
+    assert_eq!(
+        std::fs::read_to_string(old.join("results.csv")).unwrap(),
+        "previous\n"
+    );
+    assert_eq!(entries(&old), ["results.csv"]);
+    // No report, no temporary leftovers.
+    assert_eq!(entries(tmp.path()), ["bad.csv", "old"]);
+}
+
+#[test]
+fn the_default_run_writes_results_report_and_plots() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let report = tmp.path().join("ACCURACY.md");
+    let o = tool()
+        .args([
+            "--no-shared",
+            "--precisions",
+            "f32,I16F16",
+            "--threads",
+            "2",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .arg("--report")
+        .arg(&report)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("input used: 08_excerpt(embedded)"), "{err}");
+    assert!(err.contains("input skipped: ../shared/data/broad"), "{err}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("Madgwick(ahrs)") && stdout.contains("I16F16"),
+        "{stdout}"
+    );
+
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "trial,precision,form,options,rmse_moving_deg,max_moving_deg,rmse_all_deg,dev_vs_f64_rms_deg,dev_vs_f64_max_deg,fallback_steps"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == 10));
+    // f64 has no deviation from itself; the others do; peers have no fallback count.
+    let f64_article = rows
+        .iter()
+        .find(|r| r[1] == "f64" && r[2] == "SinTan" && r[3] == "w=10 trap=off rz=0.01")
+        .unwrap();
+    assert!(f64_article[7].is_empty() && !f64_article[9].is_empty());
+    assert!(f64_article[4].parse::<f64>().unwrap() > 0.0);
+    let q = rows
+        .iter()
+        .find(|r| r[1] == "I16F16" && r[2] == "SinTan" && r[3] == "w=10 trap=off rz=0.01")
+        .unwrap();
+    assert!(q[7].parse::<f64>().unwrap() >= 0.0);
+    let peer = rows.iter().find(|r| r[2] == "Madgwick(ahrs)").unwrap();
+    assert!(peer[9].is_empty());
+
+    let mut files = entries(&out);
+    files.retain(|f| f.ends_with(".svg"));
+    assert_eq!(
+        files,
+        [
+            "deviation_vs_precision.svg",
+            "error_over_time_08_excerpt_embedded_.svg",
+            "error_vs_precision.svg",
+            "wgyro_sweep.svg"
+        ]
+    );
+    assert!(out.join("report.md").is_file());
+    let md = std::fs::read_to_string(&report).unwrap();
+    assert!(
+        md.contains("](out/error_vs_precision.svg)"),
+        "plots linked from the report"
+    );
+    assert!(md.contains("cargo run --release -p inclino-study -- --no-shared"));
+    // Nothing but the results in the parent: no temporary files left.
+    assert_eq!(entries(tmp.path()), ["ACCURACY.md", "out"]);
+}
