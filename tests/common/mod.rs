@@ -1,0 +1,85 @@
+//! Shared test helpers: the article's algorithm evaluated literally in f64.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![allow(dead_code)]
+
+use inclino::Form;
+
+/// One step of the article, literally (tan, cot and sec as written), in f64.
+/// `rates = [RateAxz, RateAyz]` in rad/s. Returns `(Rgyro or None on fallback, Rest(n))`.
+pub fn literal_step(
+    rest: [f64; 3],
+    acc: [f64; 3],
+    rates: [f64; 2],
+    dt: f64,
+    w_gyro: f64,
+    thr: f64,
+    form: Form,
+) -> (Option<[f64; 3]>, [f64; 3]) {
+    let rgyro = literal_rgyro(rest, rates, dt, thr, form);
+    let g = rgyro.unwrap_or(rest);
+    let n = norm(acc);
+    let a = [acc[0] / n, acc[1] / n, acc[2] / n];
+    let b = [0, 1, 2].map(|i| (a[i] + g[i] * w_gyro) / (1.0 + w_gyro));
+    let m = norm(b);
+    (rgyro, b.map(|c| c / m))
+}
+
+/// Steps 1-4 of the article, literally.
+pub fn literal_rgyro(
+    rest: [f64; 3],
+    rates: [f64; 2],
+    dt: f64,
+    thr: f64,
+    form: Form,
+) -> Option<[f64; 3]> {
+    let [rx, ry, rz] = rest;
+    if rz.abs() < thr {
+        return None;
+    }
+    let axz = rx.atan2(rz) + rates[0] * dt;
+    let ayz = ry.atan2(rz) + rates[1] * dt;
+    if axz.cos().abs() < thr || ayz.cos().abs() < thr {
+        return None;
+    }
+    let (gx, gy) = match form {
+        Form::SinTan => (
+            axz.sin() / (1.0 + axz.cos().powi(2) * ayz.tan().powi(2)).sqrt(),
+            ayz.sin() / (1.0 + ayz.cos().powi(2) * axz.tan().powi(2)).sqrt(),
+        ),
+        Form::CotSec => {
+            let cot = |a: f64| 1.0 / a.tan();
+            let sec = |a: f64| 1.0 / a.cos();
+            let sign = |a: f64| if a.sin() < 0.0 { -1.0 } else { 1.0 };
+            (
+                sign(axz) / (1.0 + cot(axz).powi(2) * sec(ayz).powi(2)).sqrt(),
+                sign(ayz) / (1.0 + cot(ayz).powi(2) * sec(axz).powi(2)).sqrt(),
+            )
+        }
+    };
+    let gz = rz.signum() * (1.0 - gx * gx - gy * gy).max(0.0).sqrt();
+    Some([gx, gy, gz])
+}
+
+pub fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// Angle between two vectors, degrees.
+pub fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let c = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    let d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    norm(c).atan2(d).to_degrees()
+}
+
+/// Unit vector from polar angles: tilt from +z, azimuth about z (radians).
+pub fn unit(tilt: f64, azimuth: f64) -> [f64; 3] {
+    [
+        tilt.sin() * azimuth.cos(),
+        tilt.sin() * azimuth.sin(),
+        tilt.cos(),
+    ]
+}
