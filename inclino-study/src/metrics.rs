@@ -65,6 +65,70 @@ impl Stat {
     }
 }
 
+/// A histogram of angles on a logarithmic scale (20 bins per decade from 1e-8° to 1000°, and
+/// one bin for exact zeros), so percentiles can be pooled across recordings. A percentile is
+/// reported as the upper edge of its bin: within 12 % above the exact value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hist {
+    /// Counts: bin 0 holds zeros (and anything below 1e-8°), bin k ≥ 1 holds
+    /// [10^(-8 + (k-1)/20), 10^(-8 + k/20)).
+    pub bins: [u64; Hist::BINS],
+}
+
+impl Default for Hist {
+    fn default() -> Self {
+        Hist {
+            bins: [0; Hist::BINS],
+        }
+    }
+}
+
+impl Hist {
+    /// Number of bins.
+    pub const BINS: usize = 1 + 11 * 20;
+    const LOG_MIN: f64 = -8.0;
+    const PER_DECADE: f64 = 20.0;
+
+    /// Adds one angle in degrees (NaN counts as 180°, as in [`Stat`]).
+    pub fn push(&mut self, deg: f64) {
+        let v = if deg.is_nan() { 180.0 } else { deg };
+        let k = if v < 10f64.powf(Self::LOG_MIN) {
+            0
+        } else {
+            let k = ((v.log10() - Self::LOG_MIN) * Self::PER_DECADE).floor() as usize + 1;
+            k.min(Self::BINS - 1)
+        };
+        self.bins[k] += 1;
+    }
+    /// Merges another histogram.
+    pub fn merge(&mut self, o: &Hist) {
+        for (a, b) in self.bins.iter_mut().zip(o.bins.iter()) {
+            *a += b;
+        }
+    }
+    /// The `q` quantile (0..=1) as the upper edge of its bin; 0 if it falls in the zero bin;
+    /// NaN if empty.
+    pub fn quantile(&self, q: f64) -> f64 {
+        let n: u64 = self.bins.iter().sum();
+        if n == 0 {
+            return f64::NAN;
+        }
+        let target = ((q * n as f64).ceil() as u64).clamp(1, n);
+        let mut seen = 0;
+        for (k, &c) in self.bins.iter().enumerate() {
+            seen += c;
+            if seen >= target {
+                return if k == 0 {
+                    0.0
+                } else {
+                    10f64.powf(Self::LOG_MIN + k as f64 / Self::PER_DECADE)
+                };
+            }
+        }
+        f64::NAN
+    }
+}
+
 /// Everything measured on one run over one recording.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RunStats {
@@ -74,6 +138,14 @@ pub struct RunStats {
     pub all: Stat,
     /// Angle to the f64 run of the same configuration, over all rows (absent for f64, peers).
     pub dev: Option<Stat>,
+    /// Distribution of that angle (for its median and 99th percentile).
+    pub dev_hist: Option<Hist>,
+    /// Rows whose deviation from f64 exceeds 1°.
+    pub dev_over_1deg: u64,
+    /// Of those, rows where the f64 estimate's z component is below 0.1 in magnitude (the
+    /// sensor's z axis within about 6° of horizontal, where the article's angles
+    /// atan2(Rx, Rz), atan2(Ry, Rz) are ill-conditioned).
+    pub dev_over_1deg_near_horizontal: u64,
     /// Steps where the estimator took the Rz≈0 fallback.
     pub fallback_steps: Option<u64>,
     /// Steps where the estimator rejected the accelerometer sample.
@@ -94,6 +166,11 @@ impl RunStats {
             (None, Some(b)) => self.dev = Some(*b),
             _ => {}
         }
+        match (&mut self.dev_hist, &o.dev_hist) {
+            (Some(a), Some(b)) => a.merge(b),
+            (None, Some(b)) => self.dev_hist = Some(*b),
+            _ => {}
+        }
         let add = |a: &mut Option<u64>, b: Option<u64>| {
             if let Some(b) = b {
                 *a = Some(a.unwrap_or(0) + b);
@@ -103,5 +180,7 @@ impl RunStats {
         add(&mut self.accel_rejected, o.accel_rejected);
         add(&mut self.gyro_rejected, o.gyro_rejected);
         self.nonfinite += o.nonfinite;
+        self.dev_over_1deg += o.dev_over_1deg;
+        self.dev_over_1deg_near_horizontal += o.dev_over_1deg_near_horizontal;
     }
 }

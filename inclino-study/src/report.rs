@@ -197,14 +197,22 @@ fn metric_cells(l: Option<&Line>) -> Vec<String> {
             cell(st.all.rms(), 3),
             st.dev.map_or("–".into(), |d| dev_cell(d.rms())),
             st.dev.map_or("–".into(), |d| dev_cell(d.max())),
+            st.dev_hist
+                .map_or("–".into(), |h| format!("≤ {}", dev_cell(h.quantile(0.5)))),
+            st.dev_hist.map_or("–".into(), |h| {
+                format!("≤ {}", dev_cell(h.quantile(0.99)))
+            }),
             st.fallback_steps.map_or("–".into(), |n| n.to_string()),
         ],
         Some(Err(e)) => {
             let mut v = vec![format!("rejected: {e}")];
-            v.extend(std::iter::repeat_n("–".to_string(), 5));
+            v.extend(std::iter::repeat_n(
+                "–".to_string(),
+                METRIC_HEADER.len() - 1,
+            ));
             v
         }
-        None => vec!["–".to_string(); 6],
+        None => vec!["–".to_string(); METRIC_HEADER.len()],
     }
 }
 
@@ -233,12 +241,14 @@ fn md_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     out.push('\n');
 }
 
-const METRIC_HEADER: [&str; 6] = [
+const METRIC_HEADER: [&str; 8] = [
     "RMSE moving (°)",
     "max moving (°)",
     "RMSE all (°)",
     "dev vs f64 RMS (°)",
     "dev vs f64 max (°)",
+    "dev median (°)",
+    "dev p99 (°)",
     "fallback steps",
 ];
 
@@ -487,7 +497,8 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
          truth. An estimate that is not a finite direction would count as 180°.\n\
          - **dev vs f64**: the angle between a precision's estimate and the f64 estimate of the same \
          configuration, on every row (RMS and max, degrees): pure numeric error, independent of \
-         the truth.\n\
+         the truth. Its median and 99th percentile come from a log-scale histogram (20 bins \
+         per decade) and are given as the upper edge of their bin (at most 12 % high).\n\
          - **fallback steps**: steps where the estimator took the Rz ≈ 0 fallback \
          (`Output::fallback`).\n\
          - Every estimator, inclino and the peers alike, starts from the first accelerometer \
@@ -515,6 +526,61 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         );
         md_table(&mut s, &header, &article_table(o, POOLED));
     }
+    let _ = writeln!(s, "### Where the deviation from f64 is\n");
+    let _ = writeln!(
+        s,
+        "Rows whose estimate is more than 1° from the f64 estimate of the same configuration \
+         (article configuration), and the share of them where the f64 estimate has abs(Rz) < 0.1, \
+         i.e. the sensor's z axis within about 6° of horizontal: there the article's angles \
+         atan2(Rx, Rz) and atan2(Ry, Rz) are ill-conditioned, the fallback switches on and off, \
+         and a rounding difference can send a run down the other branch, after which the two \
+         runs differ until the accelerometer pulls them together again.\n"
+    );
+    let mut rows = Vec::new();
+    for t in &tr {
+        for p in precisions_in(o)
+            .into_iter()
+            .filter(|p| *p != Precision::F64)
+        {
+            for form in [Form::SinTan, Form::CotSec] {
+                let m = Method::Inclino(p, Variant::ARTICLE.with_form(form));
+                if let Some(Line { stats: Ok(st), .. }) = find(&o.lines, t, &m) {
+                    let n = st.dev.map_or(0, |d| d.n);
+                    let share = if st.dev_over_1deg > 0 {
+                        format!(
+                            "{:.0} %",
+                            100.0 * st.dev_over_1deg_near_horizontal as f64
+                                / st.dev_over_1deg as f64
+                        )
+                    } else {
+                        "–".into()
+                    };
+                    rows.push(vec![
+                        t.clone(),
+                        p.name().into(),
+                        form_name(form).into(),
+                        format!(
+                            "{} of {n} ({:.2} %)",
+                            st.dev_over_1deg,
+                            100.0 * st.dev_over_1deg as f64 / n.max(1) as f64
+                        ),
+                        share,
+                    ]);
+                }
+            }
+        }
+    }
+    md_table(
+        &mut s,
+        &[
+            "recording",
+            "precision",
+            "form",
+            "rows > 1° from f64",
+            "of which abs(Rz) < 0.1",
+        ],
+        &rows,
+    );
     let _ = writeln!(s, "## Per recording: the article's configuration\n");
     for t in tr.iter().filter(|t| *t != POOLED) {
         let _ = writeln!(s, "### {t}\n");

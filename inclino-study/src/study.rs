@@ -9,7 +9,7 @@ use fixed::types::{I16F16, I4F12, I4F28};
 use inclino::{Config, Estimator, Form, Scalar, TimeStep};
 
 use crate::data::Recording;
-use crate::metrics::{angle_deg, RunStats, Stat};
+use crate::metrics::{angle_deg, Hist, RunStats, Stat};
 use crate::peers::{Peer, PeerState};
 
 /// The numeric types studied.
@@ -346,6 +346,8 @@ fn run_typed<T: Scalar>(
     };
     let mut scorer = Scorer::new(rec, keep_series);
     let mut dev = Stat::default();
+    let mut hist = Hist::default();
+    let (mut big, mut big_horizontal) = (0u64, 0u64);
     let (mut fallback, mut acc_rej, mut gyr_rej) = (0u64, 0u64, 0u64);
     for (i, row) in rec.rows.iter().enumerate() {
         let out = est.update(to3::<T>(row.acc), to3::<T>(row.gyr), &dt);
@@ -356,7 +358,15 @@ fn run_typed<T: Scalar>(
         scorer.score(i, rest);
         if let Some((r, dt64)) = &mut reference {
             let o64 = r.update(row.acc, row.gyr, dt64);
-            dev.push(angle_deg(rest, o64.rest));
+            let d = angle_deg(rest, o64.rest);
+            dev.push(d);
+            hist.push(d);
+            if d > 1.0 {
+                big += 1;
+                if o64.rest[2].abs() < 0.1 {
+                    big_horizontal += 1;
+                }
+            }
         }
     }
     let (mut stats, series) = scorer.finish();
@@ -364,6 +374,9 @@ fn run_typed<T: Scalar>(
     stats.accel_rejected = Some(acc_rej);
     stats.gyro_rejected = Some(gyr_rej);
     stats.dev = compare_with_f64.then_some(dev);
+    stats.dev_hist = compare_with_f64.then_some(hist);
+    stats.dev_over_1deg = big;
+    stats.dev_over_1deg_near_horizontal = big_horizontal;
     Ok((stats, series))
 }
 

@@ -73,3 +73,27 @@ fn pooling_merges_squares_not_rms() {
     close(a.moving.max(), 7.0, 0.0);
     assert_eq!(a.fallback_steps, Some(5));
 }
+
+#[test]
+fn histogram_quantiles_are_bin_upper_edges() {
+    use inclino_study::metrics::Hist;
+    let mut h = Hist::default();
+    assert!(h.quantile(0.5).is_nan());
+    for _ in 0..99 {
+        h.push(1.0);
+    }
+    h.push(100.0);
+    // 1° lies in [10^0, 10^0.05): upper edge 10^0.05 = 1.1220°.
+    close(h.quantile(0.5), 10f64.powf(0.05), 1e-12);
+    close(h.quantile(0.99), 10f64.powf(0.05), 1e-12);
+    close(h.quantile(1.0), 10f64.powf(2.05), 1e-9);
+    let mut z = Hist::default();
+    z.push(0.0);
+    z.push(0.0);
+    z.push(3.0);
+    assert_eq!(z.quantile(0.5), 0.0);
+    // 3° = 10^0.477 lies in [10^0.45, 10^0.5).
+    close(z.quantile(1.0), 10f64.powf(0.5), 1e-12);
+    z.merge(&h);
+    assert_eq!(z.bins.iter().sum::<u64>(), 103);
+}
