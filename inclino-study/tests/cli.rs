@@ -134,3 +134,103 @@ fn the_default_run_writes_results_report_and_plots() {
     // Nothing but the results in the parent: no temporary files left.
     assert_eq!(entries(tmp.path()), ["ACCURACY.md", "out"]);
 }
+
+#[test]
+fn generic_csv_with_raw_counts_quaternion_truth_and_cost_join() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A sensor held still, tilted 30° about x: up = (0, sin 30°, cos 30°); truth as a
+    // sensor-to-earth quaternion (cos 15°, sin 15°, 0, 0); accelerometer in raw counts at
+    // 2048 counts/g, gyro at 16.4 counts/(deg/s) reading zero. Every fifth truth is missing.
+    let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    let (qw, qx) = (15f64.to_radians().cos(), 15f64.to_radians().sin());
+    let mut text = String::from("time,ax,ay,az,gx,gy,gz,qw,qx,qy,qz\n");
+    for i in 0..400 {
+        let truth = if i % 5 == 4 {
+            ",,,".to_string()
+        } else {
+            format!("{qw},{qx},0,0")
+        };
+        text.push_str(&format!(
+            "{},0,{},{},0,0,0,{truth}\n",
+            i as f64 * 0.01,
+            (2048.0 * s).round(),
+            (2048.0 * c).round()
+        ));
+    }
+    let data = tmp.path().join("still.csv");
+    std::fs::write(&data, text).unwrap();
+    let cost = tmp.path().join("cost.csv");
+    std::fs::write(
+        &cost,
+        "chip,precision,mode,metric,per_step,flash_bytes,ram_bytes\n\
+         cortex-m0,I16F16,SinTan,cycles,1234,5678,90\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = tool()
+        .args(["--no-embedded", "--precisions", "I16F16"])
+        .arg("--data")
+        .arg(&data)
+        .args([
+            "--time-col",
+            "time",
+            "--acc-cols",
+            "ax,ay,az",
+            "--gyr-cols",
+            "gx,gy,gz",
+        ])
+        .args(["--quat-cols", "qw,qx,qy,qz"])
+        .args(["--acc-unit", "counts:2048", "--gyr-unit", "counts:16.4"])
+        .arg("--cost")
+        .arg(&cost)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("input used: still — "), "{err}");
+    assert!(
+        err.contains("400 rows (320 with truth, 320 moving with truth)"),
+        "{err}"
+    );
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    for l in csv.lines().skip(1) {
+        let r: Vec<&str> = l.split(',').collect();
+        if ["gyro-only", "accel-only", "SinTan", "CotSec"].contains(&r[2]) {
+            // Rounding the counts to integers costs at most a few hundredths of a degree.
+            let e: f64 = r[4].parse().unwrap();
+            assert!(e < 0.05, "{l}");
+        }
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("| cortex-m0 | I16F16 | SinTan | cycles | 1234 | 5678 | 90 |"),
+        "{md}"
+    );
+
+    // Without a cost table the report says so.
+    let out2 = tmp.path().join("out2");
+    let o = tool()
+        .args(["--no-embedded", "--precisions", "f32"])
+        .arg("--data")
+        .arg(&data)
+        .args([
+            "--time-col",
+            "time",
+            "--acc-cols",
+            "ax,ay,az",
+            "--gyr-cols",
+            "gx,gy,gz",
+        ])
+        .args(["--acc-unit", "counts:2048", "--gyr-unit", "counts:16.4"])
+        .arg("--cost")
+        .arg(tmp.path().join("absent.csv"))
+        .arg("--out")
+        .arg(&out2)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let md = std::fs::read_to_string(out2.join("report.md")).unwrap();
+    assert!(md.contains("No cost data"), "{md}");
+}
