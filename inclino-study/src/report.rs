@@ -424,6 +424,55 @@ pub fn saturation_counts(r: &Recording) -> (usize, usize, f64, f64) {
     (gy, ac, gmax, amax)
 }
 
+/// The headline table: the article configuration against the best wGyro and the peers, on
+/// the pooled rows (or the only recording).
+fn summary(s: &mut String, o: &Outcome) {
+    let tr = trials(o);
+    let t = if tr.iter().any(|t| t == POOLED) {
+        POOLED.to_string()
+    } else {
+        tr.first().cloned().unwrap_or_default()
+    };
+    let _ = writeln!(s, "## Summary ({t})\n");
+    let dt = dt_of(o, &t).unwrap_or(f64::NAN);
+    let mut rows = Vec::new();
+    let mut push = |name: String, params: String, l: Option<&Line>| {
+        let (a, b) = match l.map(|l| &l.stats) {
+            Some(Ok(st)) => (cell(st.moving.rms(), 3), cell(st.all.rms(), 3)),
+            _ => ("–".into(), "–".into()),
+        };
+        rows.push(vec![name, params, a, b]);
+    };
+    for p in precisions_in(o) {
+        push(
+            format!("inclino {}", p.name()),
+            format!("{} (article)", Variant::ARTICLE.options()),
+            find(&o.lines, &t, &Method::Inclino(p, Variant::ARTICLE)),
+        );
+        if let Some((w, _)) = best_w(&o.lines, &t, p) {
+            let v = Variant::ARTICLE.with_w(w);
+            push(
+                format!("inclino {}", p.name()),
+                format!(
+                    "{} (best of the sweep, τ = {:.3} s)",
+                    v.options(),
+                    dt * (1.0 + w)
+                ),
+                find(&o.lines, &t, &Method::Inclino(p, v)),
+            );
+        }
+    }
+    for peer in crate::study::peers() {
+        let l = find(&o.lines, &t, &Method::Peer(peer));
+        push(peer.name().to_string(), peer.options(), l);
+    }
+    md_table(
+        s,
+        &["method", "parameters", "RMSE moving (°)", "RMSE all (°)"],
+        &rows,
+    );
+}
+
 /// The Markdown report. `plots_rel` is the directory of the plots relative to the report
 /// (None: no plots written).
 pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
@@ -488,6 +537,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
              are where that happens; the tables below measure what it does.\n"
         );
     }
+    summary(&mut s, o);
     let _ = writeln!(s, "## What is measured\n");
     let _ = writeln!(
         s,
@@ -640,19 +690,19 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         "Form A, no trapezoid, rz 0.01. Best weight by RMSE over the moving rows, with the \
          equivalent time constant τ = dt·(1 + wGyro), and the RMSE at the article's wGyro 10.\n"
     );
-    let mut h: Vec<String> = vec!["precision".into()];
-    h.extend(tr.iter().cloned());
+    let mut h: Vec<String> = vec!["recording".into()];
+    h.extend(precisions_in(o).iter().map(|p| p.name().to_string()));
     let mut rows = Vec::new();
-    for p in precisions_in(o) {
-        let mut r = vec![p.name().to_string()];
-        for t in &tr {
-            let dt = dt_of(o, t).unwrap_or(f64::NAN);
+    for t in &tr {
+        let dt = dt_of(o, t).unwrap_or(f64::NAN);
+        let mut r = vec![t.clone()];
+        for p in precisions_in(o) {
             let at10 = find(&o.lines, t, &Method::Inclino(p, Variant::ARTICLE))
                 .and_then(|l| l.stats.as_ref().ok())
                 .map_or(f64::NAN, |st| st.moving.rms());
             r.push(match best_w(&o.lines, t, p) {
                 Some((w, e)) => format!(
-                    "w = {w} (τ = {:.3} s): {e:.3}° (w = 10: {})",
+                    "w = {w} (τ = {:.3} s): {e:.3}° (at w = 10: {})",
                     dt * (1.0 + w),
                     cell(at10, 3)
                 ),

@@ -118,8 +118,9 @@ impl Variant {
 }
 
 /// The weights of the wGyro sweep (form A, no trapezoid, threshold 0.01).
-pub const W_SWEEP: [f64; 12] = [
-    1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0,
+pub const W_SWEEP: [f64; 19] = [
+    1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 70.0, 100.0, 150.0, 200.0, 300.0, 500.0,
+    1000.0, 2000.0, 5000.0,
 ];
 
 /// The main grid, run in every precision: form × trapezoid × fallback threshold at wGyro 10.
