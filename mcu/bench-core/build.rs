@@ -1,0 +1,76 @@
+//! Turns the committed BROAD excerpt into the raw bits of every numeric type, on the host,
+//! so that no float conversion runs on the target. Accelerations m/s² -> g (/ 9.80665),
+//! rates stay in rad/s. Fixed-point values round to nearest and saturate (`fixed`'s
+//! `saturating_from_num`), floats round to nearest (`as f32`).
+use fixed::types::{I16F16, I4F12, I4F28};
+use std::{env, fmt::Write as _, fs, path::PathBuf};
+
+const CSV: &str = "../data/broad_01_slow_rotation_rows22800-23055.csv";
+const G: f64 = 9.80665;
+/// Operand sets for the primitive benchmarks: one every PRIM_STRIDE samples.
+const PRIM_N: usize = 16;
+
+fn main() {
+    println!("cargo:rerun-if-changed={CSV}");
+    println!("cargo:rerun-if-changed=build.rs");
+    let text = fs::read_to_string(CSV).expect("read the input excerpt");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let cols = ["acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"].map(col);
+    let rows: Vec<[f64; 6]> = lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let mut v = cols.map(|c| f[c].trim().parse::<f64>().expect("number"));
+            for a in &mut v[..3] {
+                *a /= G;
+            }
+            v
+        })
+        .collect();
+    let n = rows.len();
+
+    // Primitive operands, from the normalised accelerometer of every (n / PRIM_N)-th sample:
+    // [x, z, d, s, angle] with x, z direction cosines (atan2, mul operands), d = sqrt(1 + y²)
+    // (a divisor as in form A), s = 1 + x² (a sqrt radicand), angle = atan2(x, z) in rad.
+    let prims: Vec<[f64; 5]> = (0..PRIM_N)
+        .map(|k| {
+            let r = rows[k * (n / PRIM_N)];
+            let m = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+            let (x, y, z) = (r[0] / m, r[1] / m, r[2] / m);
+            [x, z, (1.0 + y * y).sqrt(), 1.0 + x * x, x.atan2(z)]
+        })
+        .collect();
+
+    let mut out = String::new();
+    writeln!(out, "/// Samples in the input sequence.\npub const N: usize = {n};").unwrap();
+    writeln!(out, "/// Operand sets per primitive benchmark.\npub const PRIM_N: usize = {PRIM_N};").unwrap();
+    type Conv = fn(f64) -> String;
+    let types: [(&str, &str, Conv); 5] = [
+        ("F32", "u32", |x| format!("{:#010x}", (x as f32).to_bits())),
+        ("F64", "u64", |x| format!("{:#018x}", x.to_bits())),
+        ("I16F16", "i32", |x| I16F16::saturating_from_num(x).to_bits().to_string()),
+        ("I4F28", "i32", |x| I4F28::saturating_from_num(x).to_bits().to_string()),
+        ("I4F12", "i16", |x| I4F12::saturating_from_num(x).to_bits().to_string()),
+    ];
+    for (name, raw, conv) in types {
+        emit(&mut out, &format!("IN_{name}"), raw, 6, &rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>(), conv);
+        emit(&mut out, &format!("PRIM_{name}"), raw, 5, &prims.iter().map(|r| r.to_vec()).collect::<Vec<_>>(), conv);
+    }
+    let path = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR")).join("inputs.rs");
+    fs::write(path, out).expect("write inputs.rs");
+}
+
+/// One table `[[raw; width]; len]`. On AVR it lives in flash (its own `.progmem.data.*`
+/// section, so unused tables are garbage-collected) and is read with avr-libc's `memcpy_P`.
+fn emit(out: &mut String, name: &str, raw: &str, width: usize, rows: &[Vec<f64>], conv: fn(f64) -> String) {
+    let lower = name.to_lowercase();
+    writeln!(out, "#[cfg_attr(target_arch = \"avr\", link_section = \".progmem.data.{lower}\")]").unwrap();
+    writeln!(out, "pub static {name}: [[{raw}; {width}]; {}] = [", rows.len()).unwrap();
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|&x| conv(x)).collect();
+        writeln!(out, "    [{}],", cells.join(", ")).unwrap();
+    }
+    writeln!(out, "];").unwrap();
+}

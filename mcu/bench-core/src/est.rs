@@ -1,0 +1,52 @@
+//! The library's estimator: `Estimator::update` for every mode of one type.
+use super::{check_steps, time_steps, Harness, Kind, Label, Prec, StepOut, Stepper, DT_S};
+use inclino::{Config, Estimator, Form, Scalar, TimeStep};
+
+/// The configurations measured: name and settings (everything else at its default).
+/// Add a line here when the library gains a mode.
+pub fn modes() -> [(&'static str, Config); 2] {
+    [
+        ("SinTan", Config { form: Form::SinTan, ..Config::default() }),
+        ("CotSec", Config { form: Form::CotSec, ..Config::default() }),
+    ]
+}
+
+/// The estimator with its time step, built outside every timed region.
+struct Est<T: Scalar> {
+    e: Estimator<T>,
+    dt: TimeStep<T>,
+}
+
+impl<T: Scalar> Stepper<T> for Est<T> {
+    #[inline(always)]
+    fn step(&mut self, a: [T; 3], g: [T; 3]) -> StepOut<T> {
+        let o = self.e.update(a, g, &self.dt);
+        let flags = o.fallback as u32
+            | (o.accel_rejected as u32) << 1
+            | (o.gyro_rejected as u32) << 2
+            | (o.initialized as u32) << 3;
+        StepOut { v: [o.rest[0], o.rest[1], o.rest[2], o.accel_norm], flags }
+    }
+}
+
+fn build<T: Scalar>(c: &Config) -> Option<Est<T>> {
+    Some(Est { e: Estimator::new(c).ok()?, dt: TimeStep::from_seconds(DT_S).ok()? })
+}
+
+/// Timed regions (one per mode), then the checksums (one per mode).
+pub fn run<P: Prec + Scalar, H: Harness>(h: &mut H) {
+    let modes = modes();
+    for (name, c) in &modes {
+        match build::<P>(c) {
+            Some(mut e) => time_steps::<P, _, H>(h, Kind::Step, name, &mut e),
+            // A configuration the type rejects: an empty region, and checksum 0 below.
+            None => time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty),
+        }
+    }
+    for (name, c) in &modes {
+        match build::<P>(c) {
+            Some(mut e) => check_steps::<P, _, H>(h, name, &mut e, 4),
+            None => h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode: name, iters: 0 }, 0),
+        }
+    }
+}

@@ -1,0 +1,364 @@
+//! What the cost firmwares run, shared by every chip and by the host check.
+//!
+//! A firmware picks one [`Image`] at compile time (a cargo feature, see [`select_image!`]) and
+//! calls [`run`] with its own [`Harness`]: the harness marks the start and the end of each
+//! timed region (the simulator counts instructions or cycles between the marks) and reports
+//! checksums. The host build of this crate runs the very same code with a recording harness
+//! (`examples/report.rs`), so it knows the label of every region and the checksum every
+//! firmware must print.
+//!
+//! Timed regions loop over the embedded input sequence ([`N`] samples of BROAD, converted to
+//! each type's raw bits on the host by `build.rs`). Each region of work is preceded by a
+//! baseline region of the same shape whose step does nothing: the report subtracts it.
+//! Checksums come from a separate, untimed pass: FNV-1a over the raw bits of every output.
+#![no_std]
+
+use core::hint::black_box;
+use fixed::types::{I16F16, I4F12, I4F28};
+
+#[allow(clippy::all, missing_docs)]
+mod inputs {
+    include!(concat!(env!("OUT_DIR"), "/inputs.rs"));
+}
+pub use inputs::{N, PRIM_N};
+
+#[cfg(feature = "ahrs")]
+mod peers;
+#[cfg(feature = "inclino")]
+mod est;
+mod prims;
+
+/// Sample period of the input sequence, s (BROAD: 285.714 Hz).
+pub const DT_S: f64 = 1.0 / 285.714;
+
+/// Reads row `i` of a table. On AVR the tables live in flash (`.progmem.data.*`) and are
+/// read with avr-libc's `memcpy_P`; elsewhere it is an ordinary load.
+#[inline(always)]
+fn load<R: Copy, const W: usize, const L: usize>(t: *const [[R; W]; L], i: usize) -> [R; W] {
+    let i = if i < L { i } else { 0 };
+    #[cfg(not(target_arch = "avr"))]
+    {
+        // SAFETY: `t` points to a static table and `i < L`.
+        unsafe { (*t)[i] }
+    }
+    #[cfg(target_arch = "avr")]
+    {
+        extern "C" {
+            fn memcpy_P(dst: *mut u8, src: *const u8, n: usize) -> *mut u8;
+        }
+        let mut v = core::mem::MaybeUninit::<[R; W]>::uninit();
+        // SAFETY: `t` is a table in program memory of L rows and `i < L`; memcpy_P reads
+        // program memory and writes exactly one row into `v`.
+        unsafe {
+            memcpy_P(
+                v.as_mut_ptr() as *mut u8,
+                (t as *const [R; W]).add(i) as *const u8,
+                core::mem::size_of::<[R; W]>(),
+            );
+            v.assume_init()
+        }
+    }
+}
+
+/// FNV-1a over 32-bit words.
+#[derive(Clone, Copy)]
+pub struct Fnv(pub u32);
+impl Fnv {
+    /// The FNV-1a offset basis.
+    pub const fn new() -> Self {
+        Fnv(0x811c_9dc5)
+    }
+    /// Mixes one word.
+    #[inline(never)]
+    pub fn word(&mut self, w: u32) {
+        self.0 = (self.0 ^ w).wrapping_mul(0x0100_0193);
+    }
+}
+
+/// A numeric type measured, with its tables.
+pub trait Prec: Copy + 'static {
+    /// Name in the report.
+    const NAME: &'static str;
+    /// Sample `i` of the input sequence: accelerometer (g) and gyro (rad/s), sensor frame.
+    fn input(i: usize) -> ([Self; 3], [Self; 3]);
+    /// Operand set `i` of the primitive benchmarks: `[x, z, d, s, angle]` (see build.rs).
+    fn prim(i: usize) -> [Self; 5];
+    /// Mixes the raw bits of `v` into a checksum (f64: low word then high word).
+    fn mix(v: Self, h: &mut Fnv);
+}
+
+macro_rules! prec {
+    ($t:ty, $name:literal, $inp:ident, $prim:ident, $from:expr, $mix:expr) => {
+        impl Prec for $t {
+            const NAME: &'static str = $name;
+            #[inline(always)]
+            fn input(i: usize) -> ([Self; 3], [Self; 3]) {
+                let r = load(core::ptr::addr_of!(inputs::$inp), i);
+                let f = $from;
+                ([f(r[0]), f(r[1]), f(r[2])], [f(r[3]), f(r[4]), f(r[5])])
+            }
+            #[inline(always)]
+            fn prim(i: usize) -> [Self; 5] {
+                let f = $from;
+                load(core::ptr::addr_of!(inputs::$prim), i).map(f)
+            }
+            fn mix(v: Self, h: &mut Fnv) {
+                let m: fn(Self, &mut Fnv) = $mix;
+                m(v, h)
+            }
+        }
+    };
+}
+prec!(f32, "f32", IN_F32, PRIM_F32, f32::from_bits, |v, h| h.word(v.to_bits()));
+prec!(f64, "f64", IN_F64, PRIM_F64, f64::from_bits, |v, h| {
+    let b = v.to_bits();
+    h.word(b as u32);
+    h.word((b >> 32) as u32);
+});
+prec!(I16F16, "I16F16", IN_I16F16, PRIM_I16F16, I16F16::from_bits, |v, h| h.word(v.to_bits() as u32));
+prec!(I4F28, "I4F28", IN_I4F28, PRIM_I4F28, I4F28::from_bits, |v, h| h.word(v.to_bits() as u32));
+prec!(I4F12, "I4F12", IN_I4F12, PRIM_I4F12, I4F12::from_bits, |v, h| h.word(v.to_bits() as u16 as u32));
+
+/// What a timed region measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// The same loop with a step that does nothing: subtracted from the regions after it.
+    Baseline,
+    /// One estimator (or peer) update per iteration.
+    Step,
+    /// One primitive call per iteration.
+    Prim,
+}
+
+/// Label of a timed region or a checksum (used by the host report; firmware ignores it).
+#[derive(Clone, Copy, Debug)]
+pub struct Label {
+    /// What the region measures.
+    pub kind: Kind,
+    /// Numeric type.
+    pub precision: &'static str,
+    /// Form / mode / peer / primitive name.
+    pub mode: &'static str,
+    /// Iterations in the region.
+    pub iters: u32,
+}
+
+/// The chip side: markers around timed regions, and a way to print a checksum.
+pub trait Harness {
+    /// A timed region starts.
+    fn start(&mut self, l: &Label);
+    /// The timed region ends.
+    fn end(&mut self, l: &Label);
+    /// A checksum of the outputs of the configuration `l`.
+    fn checksum(&mut self, l: &Label, sum: u32);
+}
+
+/// Times `iters` calls of `body` between the harness marks.
+#[inline(always)]
+fn region<H: Harness, F: FnMut()>(h: &mut H, l: Label, mut body: F) {
+    h.start(&l);
+    body();
+    h.end(&l);
+}
+
+/// Numeric type of an image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PrecId {
+    /// f32, soft float.
+    F32,
+    /// f64, soft float.
+    F64,
+    /// Q16.16.
+    I16F16,
+    /// Q4.28.
+    I4F28,
+    /// Q4.12.
+    I4F12,
+}
+
+/// One firmware image: what it runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Image {
+    /// Only the empty-step loop over the inputs of a type: the flash/RAM baseline.
+    Base(PrecId),
+    /// The estimator's update, every mode, for one type.
+    Est(PrecId),
+    /// Primitives of one type.
+    Prims(PrecId),
+    /// The ahrs crate's Madgwick IMU update, f32.
+    Madgwick,
+    /// The ahrs crate's Mahony IMU update, f32.
+    Mahony,
+}
+
+/// Every image, with the name the script and the report use (the cargo feature name).
+pub const IMAGES: [(&str, Image); 17] = [
+    ("base-f32", Image::Base(PrecId::F32)),
+    ("base-f64", Image::Base(PrecId::F64)),
+    ("base-i16f16", Image::Base(PrecId::I16F16)),
+    ("base-i4f28", Image::Base(PrecId::I4F28)),
+    ("base-i4f12", Image::Base(PrecId::I4F12)),
+    ("est-f32", Image::Est(PrecId::F32)),
+    ("est-f64", Image::Est(PrecId::F64)),
+    ("est-i16f16", Image::Est(PrecId::I16F16)),
+    ("est-i4f28", Image::Est(PrecId::I4F28)),
+    ("est-i4f12", Image::Est(PrecId::I4F12)),
+    ("prims-f32", Image::Prims(PrecId::F32)),
+    ("prims-f64", Image::Prims(PrecId::F64)),
+    ("prims-i16f16", Image::Prims(PrecId::I16F16)),
+    ("prims-i4f28", Image::Prims(PrecId::I4F28)),
+    ("prims-i4f12", Image::Prims(PrecId::I4F12)),
+    ("madgwick", Image::Madgwick),
+    ("mahony", Image::Mahony),
+];
+
+/// Defines `const IMAGE: bench_core::Image` from the calling firmware's cargo features
+/// (exactly one of the names in [`IMAGES`]).
+#[macro_export]
+macro_rules! select_image {
+    () => {
+        #[cfg(feature = "base-f32")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::F32);
+        #[cfg(feature = "base-f64")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::F64);
+        #[cfg(feature = "base-i16f16")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I16F16);
+        #[cfg(feature = "base-i4f28")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F28);
+        #[cfg(feature = "base-i4f12")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F12);
+        #[cfg(feature = "est-f32")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::F32);
+        #[cfg(feature = "est-f64")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::F64);
+        #[cfg(feature = "est-i16f16")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I16F16);
+        #[cfg(feature = "est-i4f28")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F28);
+        #[cfg(feature = "est-i4f12")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F12);
+        #[cfg(feature = "prims-f32")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::F32);
+        #[cfg(feature = "prims-f64")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::F64);
+        #[cfg(feature = "prims-i16f16")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I16F16);
+        #[cfg(feature = "prims-i4f28")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F28);
+        #[cfg(feature = "prims-i4f12")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F12);
+        #[cfg(feature = "madgwick")]
+        const IMAGE: $crate::Image = $crate::Image::Madgwick;
+        #[cfg(feature = "mahony")]
+        const IMAGE: $crate::Image = $crate::Image::Mahony;
+    };
+}
+
+/// The per-step output a checksum covers.
+#[derive(Clone, Copy)]
+pub struct StepOut<T> {
+    /// Estimator: `rest` then `accel_norm`; peers: the quaternion (w, i, j, k).
+    pub v: [T; 4],
+    /// Flags word (fallback, rejections).
+    pub flags: u32,
+}
+
+/// One filter under test: an update per input sample.
+pub trait Stepper<T> {
+    /// Consumes one sample (accelerometer in g, gyro in rad/s).
+    fn step(&mut self, a: [T; 3], g: [T; 3]) -> StepOut<T>;
+}
+
+/// The baseline: reads the sample, produces an output, does no work.
+pub struct Empty;
+impl<T: Copy> Stepper<T> for Empty {
+    #[inline(always)]
+    fn step(&mut self, a: [T; 3], g: [T; 3]) -> StepOut<T> {
+        StepOut { v: [a[0], a[1], a[2], g[0]], flags: 0 }
+    }
+}
+
+/// The timed loop: samples 1..N (sample 0 initialised the state before the region).
+#[inline(never)]
+fn steps<P: Prec, S: Stepper<P>>(s: &mut S) {
+    let mut i = 1;
+    while i < N {
+        let (a, g) = P::input(i);
+        let o = s.step(black_box(a), black_box(g));
+        black_box(o);
+        i += 1;
+    }
+}
+
+/// Times a stepper over the sequence after feeding it sample 0 untimed.
+fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, kind: Kind, mode: &'static str, s: &mut S) {
+    let (a, g) = P::input(0);
+    black_box(s.step(a, g));
+    let l = Label { kind, precision: P::NAME, mode, iters: (N - 1) as u32 };
+    region(h, l, || steps::<P, S>(s));
+}
+
+/// Checksum of a fresh stepper's outputs over the whole sequence, untimed.
+fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, mode: &'static str, s: &mut S, width: usize) {
+    let mut f = Fnv::new();
+    let mut i = 0;
+    while i < N {
+        let (a, g) = P::input(i);
+        let o = s.step(a, g);
+        for v in &o.v[..width] {
+            P::mix(*v, &mut f);
+        }
+        f.word(o.flags);
+        i += 1;
+    }
+    h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: N as u32 }, f.0);
+}
+
+fn base<P: Prec, H: Harness>(h: &mut H) {
+    time_steps::<P, _, H>(h, Kind::Baseline, "empty step", &mut Empty);
+}
+
+#[cfg(feature = "inclino")]
+fn est_image<P: Prec + inclino::Scalar, H: Harness>(h: &mut H) {
+    base::<P, H>(h);
+    est::run::<P, H>(h);
+}
+#[cfg(not(feature = "inclino"))]
+fn est_image<P: Prec, H: Harness>(h: &mut H) {
+    base::<P, H>(h);
+}
+
+/// Runs one image. `#[inline(always)]` so that, with a constant image, only its code is
+/// linked (the flash figures are per image).
+#[inline(always)]
+pub fn run<H: Harness>(img: Image, h: &mut H) {
+    match img {
+        Image::Base(p) => match p {
+            PrecId::F32 => base::<f32, H>(h),
+            PrecId::F64 => base::<f64, H>(h),
+            PrecId::I16F16 => base::<I16F16, H>(h),
+            PrecId::I4F28 => base::<I4F28, H>(h),
+            PrecId::I4F12 => base::<I4F12, H>(h),
+        },
+        Image::Est(p) => match p {
+            PrecId::F32 => est_image::<f32, H>(h),
+            PrecId::F64 => est_image::<f64, H>(h),
+            PrecId::I16F16 => est_image::<I16F16, H>(h),
+            PrecId::I4F28 => est_image::<I4F28, H>(h),
+            PrecId::I4F12 => est_image::<I4F12, H>(h),
+        },
+        Image::Prims(p) => match p {
+            PrecId::F32 => prims::f32(h),
+            PrecId::F64 => prims::f64(h),
+            PrecId::I16F16 => prims::i16f16(h),
+            PrecId::I4F28 => prims::i4f28(h),
+            PrecId::I4F12 => prims::i4f12(h),
+        },
+        #[cfg(feature = "ahrs")]
+        Image::Madgwick => peers::madgwick(h),
+        #[cfg(feature = "ahrs")]
+        Image::Mahony => peers::mahony(h),
+        #[cfg(not(feature = "ahrs"))]
+        Image::Madgwick | Image::Mahony => base::<f32, H>(h),
+    }
+}

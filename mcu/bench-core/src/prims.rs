@@ -1,0 +1,228 @@
+//! Primitive operations per type: what the estimator's step is made of.
+//!
+//! Every kernel has the same shape (`[T; 5]` operand row in, two values out, never inlined),
+//! so the empty kernel of that shape is the baseline of all of them. Operand rows: see
+//! build.rs (`x, z` direction cosines, `d = √(1+y²)`, `s = 1+x²`, `angle = atan2(x, z)`).
+use super::{black_box, region, Fnv, Harness, Kind, Label, Prec, PRIM_N};
+use fixed::types::{I16F16, I4F12, I4F28};
+
+/// Calls per timed region.
+const REPS: usize = 4;
+
+/// A primitive kernel: name and function.
+type Kernel<T> = (&'static str, fn([T; 5]) -> [T; 2]);
+
+#[inline(never)]
+fn k_empty<T: Copy>(r: [T; 5]) -> [T; 2] {
+    [r[0], r[1]]
+}
+
+#[inline(never)]
+fn prim_loop<P: Prec>(k: fn([P; 5]) -> [P; 2]) {
+    let mut rep = 0;
+    while rep < REPS {
+        let mut j = 0;
+        while j < PRIM_N {
+            let r = P::prim(j);
+            black_box(k(black_box(r)));
+            j += 1;
+        }
+        rep += 1;
+    }
+}
+
+fn measure<P: Prec, H: Harness>(h: &mut H, kernels: &[Kernel<P>]) {
+    let iters = (REPS * PRIM_N) as u32;
+    let l = Label { kind: Kind::Baseline, precision: P::NAME, mode: "empty call", iters };
+    region(h, l, || prim_loop::<P>(k_empty::<P>));
+    for &(mode, k) in kernels {
+        let l = Label { kind: Kind::Prim, precision: P::NAME, mode, iters };
+        region(h, l, || prim_loop::<P>(k));
+    }
+    for &(mode, k) in kernels {
+        let mut f = Fnv::new();
+        let mut j = 0;
+        while j < PRIM_N {
+            let [a, b] = k(P::prim(j));
+            P::mix(a, &mut f);
+            P::mix(b, &mut f);
+            j += 1;
+        }
+        h.checksum(&Label { kind: Kind::Prim, precision: P::NAME, mode, iters: PRIM_N as u32 }, f.0);
+    }
+}
+
+// --- floats: soft-float operators and the libm crate ---------------------------------
+macro_rules! float_kernels {
+    ($m:ident, $t:ty, $sqrt:path, $atan2:path, $sincos:path) => {
+        mod $m {
+            #[inline(never)]
+            pub fn mul(r: [$t; 5]) -> [$t; 2] {
+                [r[0] * r[1], 0.0]
+            }
+            #[inline(never)]
+            pub fn div(r: [$t; 5]) -> [$t; 2] {
+                [r[0] / r[2], 0.0]
+            }
+            #[inline(never)]
+            pub fn sqrt(r: [$t; 5]) -> [$t; 2] {
+                [$sqrt(r[3]), 0.0]
+            }
+            #[inline(never)]
+            pub fn atan2(r: [$t; 5]) -> [$t; 2] {
+                [$atan2(r[0], r[1]), 0.0]
+            }
+            #[inline(never)]
+            pub fn sin_cos(r: [$t; 5]) -> [$t; 2] {
+                let (s, c) = $sincos(r[4]);
+                [s, c]
+            }
+        }
+    };
+}
+float_kernels!(kf32, f32, libm::sqrtf, libm::atan2f, libm::sincosf);
+float_kernels!(kf64, f64, libm::sqrt, libm::atan2, libm::sincos);
+
+// --- fixed point: the fixed crate's operators and cordic 0.1.5 -------------------------
+macro_rules! fixed_kernels {
+    ($m:ident, $t:ty) => {
+        mod $m {
+            use super::*;
+            #[inline(never)]
+            pub fn mul(r: [$t; 5]) -> [$t; 2] {
+                [r[0] * r[1], <$t>::ZERO]
+            }
+            #[inline(never)]
+            pub fn div(r: [$t; 5]) -> [$t; 2] {
+                [r[0] / r[2], <$t>::ZERO]
+            }
+            #[inline(never)]
+            pub fn sqrt(r: [$t; 5]) -> [$t; 2] {
+                [r[3].sqrt(), <$t>::ZERO]
+            }
+            #[inline(never)]
+            pub fn cordic_sqrt(r: [$t; 5]) -> [$t; 2] {
+                [cordic::sqrt(r[3]), <$t>::ZERO]
+            }
+            #[inline(never)]
+            pub fn cordic_atan2(r: [$t; 5]) -> [$t; 2] {
+                [cordic::atan2(r[0], r[1]), <$t>::ZERO]
+            }
+            #[inline(never)]
+            pub fn cordic_sin_cos(r: [$t; 5]) -> [$t; 2] {
+                let (s, c) = cordic::sin_cos(r[4]);
+                [s, c]
+            }
+        }
+    };
+}
+fixed_kernels!(ki16f16, I16F16);
+fixed_kernels!(ki4f28, I4F28);
+fixed_kernels!(ki4f12, I4F12);
+
+// --- the library's own Scalar trait ----------------------------------------------------
+#[cfg(feature = "inclino")]
+mod scalar {
+    use inclino::Scalar;
+    #[inline(never)]
+    pub fn mul<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        [r[0].mul_s(r[1]), T::ZERO]
+    }
+    #[inline(never)]
+    pub fn sqrt<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        [r[3].sqrt(), T::ZERO]
+    }
+    #[inline(never)]
+    pub fn atan2<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        [T::atan2(r[0], r[1]), T::ZERO]
+    }
+    #[inline(never)]
+    pub fn sin_cos<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let (s, c) = r[4].sin_cos();
+        [s, c]
+    }
+    /// normalize2 of (x, z): a hypot (squares, sqrt) and two divisions.
+    #[inline(never)]
+    pub fn normalize2<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        match T::normalize2(r[0], r[1]) {
+            Some((a, b)) => [a, b],
+            None => [T::ZERO, T::ZERO],
+        }
+    }
+    /// normalize3 of (x, z, d): a norm (squares, sqrt) and a division per component.
+    #[inline(never)]
+    pub fn normalize3<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        match T::normalize3([r[0], r[1], r[2]]) {
+            Some((v, n)) => [v[0], n],
+            None => [T::ZERO, T::ZERO],
+        }
+    }
+}
+
+macro_rules! with_scalar {
+    ($t:ty, [$($k:expr),* $(,)?]) => {{
+        #[cfg(feature = "inclino")]
+        let ks: &[Kernel<$t>] = &[
+            $($k,)*
+            ("Scalar::mul_s", scalar::mul::<$t>),
+            ("Scalar::sqrt", scalar::sqrt::<$t>),
+            ("Scalar::atan2", scalar::atan2::<$t>),
+            ("Scalar::sin_cos", scalar::sin_cos::<$t>),
+            ("Scalar::normalize2", scalar::normalize2::<$t>),
+            ("Scalar::normalize3", scalar::normalize3::<$t>),
+        ];
+        #[cfg(not(feature = "inclino"))]
+        let ks: &[Kernel<$t>] = &[$($k,)*];
+        ks
+    }};
+}
+
+/// Primitives of f32: soft float and libm.
+pub fn f32<H: Harness>(h: &mut H) {
+    measure::<f32, H>(
+        h,
+        with_scalar!(f32, [
+            ("mul (soft float)", kf32::mul),
+            ("div (soft float)", kf32::div),
+            ("libm::sqrtf", kf32::sqrt),
+            ("libm::atan2f", kf32::atan2),
+            ("libm::sincosf", kf32::sin_cos),
+        ]),
+    );
+}
+
+/// Primitives of f64: soft float and libm.
+pub fn f64<H: Harness>(h: &mut H) {
+    measure::<f64, H>(
+        h,
+        with_scalar!(f64, [
+            ("mul (soft float)", kf64::mul),
+            ("div (soft float)", kf64::div),
+            ("libm::sqrt", kf64::sqrt),
+            ("libm::atan2", kf64::atan2),
+            ("libm::sincos", kf64::sin_cos),
+        ]),
+    );
+}
+
+macro_rules! fixed_set {
+    ($f:ident, $t:ty, $m:ident) => {
+        #[doc = concat!("Primitives of ", stringify!($t), ": the fixed crate and cordic 0.1.5.")]
+        pub fn $f<H: Harness>(h: &mut H) {
+            measure::<$t, H>(
+                h,
+                with_scalar!($t, [
+                    ("mul (fixed *)", $m::mul),
+                    ("div (fixed /)", $m::div),
+                    ("fixed sqrt", $m::sqrt),
+                    ("cordic::sqrt", $m::cordic_sqrt),
+                    ("cordic::atan2", $m::cordic_atan2),
+                    ("cordic::sin_cos", $m::cordic_sin_cos),
+                ]),
+            )
+        }
+    };
+}
+fixed_set!(i16f16, I16F16, ki16f16);
+fixed_set!(i4f28, I4F28, ki4f28);
+fixed_set!(i4f12, I4F12, ki4f12);
