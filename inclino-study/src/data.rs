@@ -54,6 +54,20 @@ pub struct Recording {
     /// Whether this recording enters the pooled "all" rows (false for the embedded excerpt
     /// when the full trial it was cut from is also studied).
     pub pooled: bool,
+    /// The raw integer counts, when the file holds counts: each precision then converts them
+    /// itself through `inclino::units` (as firmware would), not from the f64 values.
+    pub raw: Option<RawCounts>,
+}
+
+/// Raw counts of a recording and how to convert them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawCounts {
+    /// Accelerometer counts per row and (counts per g, bits), if the accelerometer is in counts.
+    pub acc: Option<(Vec<[i32; 3]>, f64, u8)>,
+    /// Gyro counts per row and (counts per deg/s, bits), if the gyro is in counts.
+    pub gyr: Option<(Vec<[i32; 3]>, f64, u8)>,
+    /// Axis mapping applied after conversion.
+    pub remap: AxisRemap,
 }
 
 impl Recording {
@@ -282,7 +296,13 @@ impl Reader {
                 .parse::<f64>()
                 .map(|v| if *k == 1.0 { v } else { v * k })
                 .map_err(|_| format!("{cell:?} is not a number")),
-            Reader::Counts(c) => crate::units::convert_cell(c, cell),
+            Reader::Counts(c) => crate::units::convert_cell(c, cell).map(|(v, _)| v),
+        }
+    }
+    fn count(&self, cell: &str) -> Option<i32> {
+        match self {
+            Reader::Scale(_) => None,
+            Reader::Counts(_) => crate::units::parse_count(cell),
         }
     }
 }
@@ -358,6 +378,8 @@ pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, 
     let acc_reader = Reader::acc(spec.acc_unit).map_err(|m| err(None, m))?;
     let gyr_reader = Reader::gyr(spec.gyr_unit).map_err(|m| err(None, m))?;
     let mut rows = Vec::new();
+    let mut acc_counts: Vec<[i32; 3]> = Vec::new();
+    let mut gyr_counts: Vec<[i32; 3]> = Vec::new();
     let mut cells: Vec<&str> = Vec::with_capacity(cols.len());
     for (i, line) in lines {
         let lineno = i + 1;
@@ -440,6 +462,12 @@ pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, 
                 }
             },
         };
+        if let [Some(x), Some(y), Some(z)] = i_acc.map(|k| acc_reader.count(cells[k])) {
+            acc_counts.push([x, y, z]);
+        }
+        if let [Some(x), Some(y), Some(z)] = i_gyr.map(|k| gyr_reader.count(cells[k])) {
+            gyr_counts.push([x, y, z]);
+        }
         rows.push(Row {
             t,
             acc: spec.remap.apply(acc),
@@ -477,6 +505,20 @@ pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, 
         dt,
         rows,
         pooled: true,
+        raw: match (spec.acc_unit, spec.gyr_unit) {
+            (AccUnit::Counts { .. }, _) | (_, GyrUnit::Counts { .. }) => Some(RawCounts {
+                acc: match spec.acc_unit {
+                    AccUnit::Counts { per_g, bits } => Some((acc_counts, per_g, bits)),
+                    _ => None,
+                },
+                gyr: match spec.gyr_unit {
+                    GyrUnit::Counts { per_dps, bits } => Some((gyr_counts, per_dps, bits)),
+                    _ => None,
+                },
+                remap: spec.remap,
+            }),
+            _ => None,
+        },
     })
 }
 

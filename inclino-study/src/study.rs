@@ -345,13 +345,45 @@ fn run_typed<T: Scalar>(
     } else {
         None
     };
+    // Raw counts, when the recording has them, go through the library's conversion in `T`.
+    let raw_acc = match rec.raw.as_ref().and_then(|r| r.acc.as_ref()) {
+        Some((c, per, bits)) => Some((c, crate::units::channel_t::<T>(*bits, *per, false)?)),
+        None => None,
+    };
+    let raw_gyr = match rec.raw.as_ref().and_then(|r| r.gyr.as_ref()) {
+        Some((c, per, bits)) => Some((c, crate::units::channel_t::<T>(*bits, *per, true)?)),
+        None => None,
+    };
+    let remap = rec.raw.as_ref().map(|r| r.remap);
+    let convert = |counts: &[i32; 3], conv: &inclino::units::Converter<T>| -> [T; 3] {
+        let v = counts.map(|c| conv.convert_clamped(c));
+        match remap {
+            Some(m) => [0, 1, 2].map(|i| {
+                let x = v[m.index[i]];
+                if m.sign[i] < 0.0 {
+                    x.neg_s()
+                } else {
+                    x
+                }
+            }),
+            None => v,
+        }
+    };
     let mut scorer = Scorer::new(rec, keep_series);
     let mut dev = Stat::default();
     let mut hist = Hist::default();
     let (mut big, mut big_horizontal) = (0u64, 0u64);
     let (mut fallback, mut acc_rej, mut gyr_rej) = (0u64, 0u64, 0u64);
     for (i, row) in rec.rows.iter().enumerate() {
-        let out = est.update(to3::<T>(row.acc), to3::<T>(row.gyr), &dt);
+        let acc = match &raw_acc {
+            Some((c, conv)) => convert(&c[i], conv),
+            None => to3::<T>(row.acc),
+        };
+        let gyr = match &raw_gyr {
+            Some((c, conv)) => convert(&c[i], conv),
+            None => to3::<T>(row.gyr),
+        };
+        let out = est.update(acc, gyr, &dt);
         fallback += u64::from(out.fallback);
         acc_rej += u64::from(out.accel_rejected);
         gyr_rej += u64::from(out.gyro_rejected);

@@ -112,6 +112,16 @@ fn generic_csv_with_quaternion_counts_and_axis_map() {
     let h = 0.5f64.sqrt();
     assert!((up[0] - h).abs() < 1e-9 && up[1].abs() < 1e-12 && (up[2] - h).abs() < 1e-9);
     assert_eq!(up_from_quaternion(1.0, 0.0, 0.0, 0.0), [0.0, 0.0, 1.0]);
+    // The raw counts are kept, so each precision converts them through inclino::units.
+    let raw = r.raw.as_ref().unwrap();
+    let (acc_counts, per_g, bits) = raw.acc.as_ref().unwrap();
+    assert_eq!(
+        (acc_counts[1], *per_g, *bits),
+        ([0, 1024, 2048], 2048.0, 16)
+    );
+    assert_eq!(raw.gyr.as_ref().unwrap().0[2], [0, -328, 0]);
+    let q = inclino_study::units::channel_t::<fixed::types::I16F16>(16, 2048.0, false).unwrap();
+    assert_eq!(q.convert_clamped(1024), fixed::types::I16F16::from_num(0.5));
 
     // A count beyond 16 bits is an error naming the line.
     let bad = text.replace("0.02,0,0,2048", "0.02,0,0,40000");
