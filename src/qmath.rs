@@ -1,1 +1,0 @@
-//! Fixed-point math kernels on raw Q-format bits (CORDIC). Owned by the trig work (issue 3).

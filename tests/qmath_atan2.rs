@@ -1,0 +1,259 @@
+//! `atan2_i32` / `atan2_i16` against f64 `atan2`.
+//!
+//! Coverage (every call also runs with overflow checks on, so an overflow fails the test):
+//! - I4F12 (`atan2_i16`, frac 12): every `y` (all 65 536) for each `x` in: all |x| <= 512,
+//!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
+//!   MIN, MAX): 2 102 `x` values, 138 million pairs. The full 2^32 sweep is
+//!   `atan2_i16_all_pairs` (ignored: about 2 minutes on 2 cores).
+//!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
+//! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
+//!   4 096 angles each), 1 000 000 seeded full-range pairs, 1 000 000 seeded pairs of random
+//!   magnitude, the exact axes and diagonals at every edge magnitude, all pairs with
+//!   |x|, |y| <= 48 (near the origin), the +-pi cut (x < 0, |y| <= 8), the edge-value grid
+//!   (MIN, MAX, powers of two) squared. Every other `frac` in 16..=29 runs a lighter version.
+
+#[path = "qmath_common.rs"]
+mod common;
+
+use common::*;
+use inclino::qmath::bounds::{self, ErrorBound};
+use inclino::qmath::{atan2_i16, atan2_i32};
+
+fn pi_bits(frac: u32) -> i64 {
+    (core::f64::consts::PI * scale(frac)).round() as i64
+}
+
+/// Checks one i32 pair; returns the error in LSB.
+#[inline]
+fn one_i32(st: &mut Stats, y: i32, x: i32, frac: u32) {
+    let got = atan2_i32(y, x, frac);
+    let pi = pi_bits(frac);
+    assert!(
+        (got as i64).abs() <= pi,
+        "atan2_i32({y}, {x}, {frac}) = {got} outside [-PI, PI]"
+    );
+    let exact = if x == 0 && y == 0 {
+        0.0
+    } else {
+        (y as f64).atan2(x as f64) * scale(frac)
+    };
+    st.add(got as f64 - exact, || format!("(y={y}, x={x})"));
+}
+
+fn sweep_i32(frac: u32, light: bool) -> Stats {
+    let mut st = Stats::new(&format!("atan2_i32 frac {frac}"));
+    let (angles, randoms) = if light {
+        (512, 50_000)
+    } else {
+        (4096, 1_000_000)
+    };
+    // Polar grid.
+    for k in 0..31 {
+        for j in 0..4 {
+            let r = (k as f64 + j as f64 / 4.0).exp2();
+            for a in 0..angles {
+                let th = -core::f64::consts::PI
+                    + 2.0 * core::f64::consts::PI * (a as f64 + 0.5) / angles as f64;
+                let x = (r * th.cos())
+                    .round()
+                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+                let y = (r * th.sin())
+                    .round()
+                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+                one_i32(&mut st, y, x, frac);
+            }
+        }
+    }
+    // Seeded random pairs.
+    let mut g = Lcg(0x5EED_A7A2 + frac as u64);
+    for _ in 0..randoms {
+        let (y, x) = (g.bits_i32(), g.bits_i32());
+        one_i32(&mut st, y, x, frac);
+        let (y, x) = (g.scaled_i32(), g.scaled_i32());
+        one_i32(&mut st, y, x, frac);
+    }
+    // Axes, diagonals and the edge grid.
+    let e = edge_values_i32();
+    for &v in &e {
+        one_i32(&mut st, 0, v, frac);
+        one_i32(&mut st, v, 0, frac);
+        one_i32(&mut st, v, v, frac);
+        one_i32(&mut st, v, v.wrapping_neg(), frac);
+    }
+    for &y in &e {
+        for &x in &e {
+            one_i32(&mut st, y, x, frac);
+        }
+    }
+    // Near the origin.
+    for y in -48..=48 {
+        for x in -48..=48 {
+            one_i32(&mut st, y, x, frac);
+        }
+    }
+    // The +-pi cut.
+    for &x in &e {
+        let x = if x > 0 { x.wrapping_neg() } else { x };
+        for y in -8..=8 {
+            one_i32(&mut st, y, x, frac);
+        }
+    }
+    st
+}
+
+fn check_i32(frac: u32, b: ErrorBound) {
+    sweep_i32(frac, false).check(b, frac);
+}
+
+#[test]
+fn atan2_i16f16() {
+    check_i32(16, bounds::ATAN2_I16F16);
+}
+
+#[test]
+fn atan2_i4f28() {
+    check_i32(28, bounds::ATAN2_I4F28);
+}
+
+#[test]
+fn atan2_i3f29() {
+    check_i32(29, bounds::ATAN2_I3F29);
+}
+
+#[test]
+fn atan2_i32_every_frac() {
+    for frac in 16..=29 {
+        sweep_i32(frac, true).check(bounds::ATAN2_I32_ANY_FRAC, frac);
+    }
+}
+
+#[test]
+fn atan2_i32_exact_values() {
+    for frac in 16..=29 {
+        let pi = pi_bits(frac) as i32;
+        let half_pi = (core::f64::consts::FRAC_PI_2 * scale(frac)).round() as i32;
+        let quarter = (core::f64::consts::FRAC_PI_4 * scale(frac)).round() as i32;
+        let three_q = (3.0 * core::f64::consts::FRAC_PI_4 * scale(frac)).round() as i32;
+        assert_eq!(atan2_i32(0, 0, frac), 0);
+        for &v in &edge_values_i32() {
+            if v > 0 {
+                assert_eq!(atan2_i32(0, v, frac), 0, "atan2(0, {v})");
+                assert_eq!(atan2_i32(0, -v, frac), pi, "atan2(0, -{v})");
+                assert_eq!(atan2_i32(v, 0, frac), half_pi, "atan2({v}, 0)");
+                assert_eq!(atan2_i32(-v, 0, frac), -half_pi, "atan2(-{v}, 0)");
+                assert_eq!(atan2_i32(v, v, frac), quarter, "atan2({v}, {v})");
+                assert_eq!(atan2_i32(-v, -v, frac), -three_q, "atan2(-{v}, -{v})");
+            }
+        }
+        assert_eq!(atan2_i32(0, i32::MIN, frac), pi);
+        assert_eq!(atan2_i32(i32::MIN, 0, frac), -half_pi);
+    }
+}
+
+#[test]
+fn atan2_i32_is_odd_in_y() {
+    let mut g = Lcg(77);
+    for _ in 0..200_000 {
+        let (y, x) = (g.scaled_i32(), g.scaled_i32());
+        if y == i32::MIN || y == 0 {
+            continue;
+        }
+        for frac in [16, 28, 29] {
+            assert_eq!(atan2_i32(-y, x, frac), -atan2_i32(y, x, frac), "({y}, {x})");
+        }
+    }
+}
+
+// ----------------------------------------------------------------------------------------
+// 16-bit
+// ----------------------------------------------------------------------------------------
+
+fn all_y_i16(st: &mut Stats, x: i16, frac: u32) {
+    let pi = pi_bits(frac);
+    let s = scale(frac);
+    for y in i16::MIN..=i16::MAX {
+        let got = atan2_i16(y, x, frac);
+        assert!((got as i64).abs() <= pi, "atan2_i16({y}, {x}) = {got}");
+        let exact = if x == 0 && y == 0 {
+            0.0
+        } else {
+            (y as f64).atan2(x as f64) * s
+        };
+        st.add(got as f64 - exact, || format!("(y={y}, x={x})"));
+    }
+}
+
+fn x_set_i16(stride_all: usize) -> Vec<i16> {
+    let mut xs: Vec<i16> = (-512..=512).collect();
+    xs.extend((i16::MIN..=i16::MAX).step_by(61));
+    xs.extend(edge_values_i16());
+    xs.sort_unstable();
+    xs.dedup();
+    xs.into_iter().step_by(stride_all).collect()
+}
+
+/// Runs the all-`y` sweep for each `x` in `xs` on two threads.
+fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
+    let mut st = Stats::new(&format!("atan2_i16 frac {frac}"));
+    let (a, b) = xs.split_at(xs.len() / 2);
+    let parts: Vec<Stats> = std::thread::scope(|sc| {
+        let hs: Vec<_> = [a, b]
+            .into_iter()
+            .map(|part| {
+                sc.spawn(move || {
+                    let mut s = Stats::new("part");
+                    for &x in part {
+                        all_y_i16(&mut s, x, frac);
+                    }
+                    s
+                })
+            })
+            .collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for p in &parts {
+        st.merge(p);
+    }
+    st
+}
+
+#[test]
+fn atan2_i4f12_all_y() {
+    let xs = x_set_i16(1);
+    assert!(xs.len() > 2000);
+    sweep_i16(&xs, 12).check(bounds::ATAN2_I4F12, 12);
+}
+
+#[test]
+fn atan2_i16_every_frac() {
+    let xs = x_set_i16(7);
+    for frac in 8..=13 {
+        sweep_i16(&xs, frac).check(bounds::ATAN2_I16_ANY_FRAC, frac);
+    }
+}
+
+#[test]
+fn atan2_i16_exact_values() {
+    for frac in 8..=13 {
+        let pi = pi_bits(frac) as i16;
+        let half_pi = (core::f64::consts::FRAC_PI_2 * scale(frac)).round() as i16;
+        assert_eq!(atan2_i16(0, 0, frac), 0);
+        for x in 1..=i16::MAX {
+            assert_eq!(atan2_i16(0, x, frac), 0);
+            assert_eq!(atan2_i16(0, -x, frac), pi);
+            assert_eq!(atan2_i16(x, 0, frac), half_pi);
+            assert_eq!(atan2_i16(-x, 0, frac), -half_pi);
+        }
+        assert_eq!(atan2_i16(0, i16::MIN, frac), pi);
+        assert_eq!(atan2_i16(i16::MIN, 0, frac), -half_pi);
+    }
+}
+
+/// Every one of the 2^32 (y, x) pairs for I4F12. About 2 minutes on 2 cores: run with
+/// `cargo test --release --test qmath_atan2 -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn atan2_i16_all_pairs() {
+    let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
+    sweep_i16(&xs, 12).check(bounds::ATAN2_I4F12, 12);
+}
