@@ -424,6 +424,54 @@ pub fn saturation_counts(r: &Recording) -> (usize, usize, f64, f64) {
     (gy, ac, gmax, amax)
 }
 
+/// The cost rows that time a whole estimator step, each with the accuracy of the same
+/// method on `trial`; and the number of rows left out (single primitives).
+fn cost_rows(o: &Outcome, trial: &str) -> (Vec<Vec<String>>, usize) {
+    let mut rows = Vec::new();
+    let mut skipped = 0;
+    for c in &o.cost.rows {
+        let mode = c[2].as_str();
+        let precision = c[1].split('+').next().and_then(Precision::parse);
+        let method = if mode.eq_ignore_ascii_case("SinTan") || mode.eq_ignore_ascii_case("CotSec") {
+            let form = if mode.eq_ignore_ascii_case("CotSec") {
+                Form::CotSec
+            } else {
+                Form::SinTan
+            };
+            precision.map(|p| Method::Inclino(p, Variant::ARTICLE.with_form(form)))
+        } else if mode.contains("Madgwick") {
+            Some(Method::Peer(crate::peers::Peer::Madgwick { beta: 0.1 }))
+        } else if mode.contains("Mahony") {
+            Some(Method::Peer(crate::peers::Peer::Mahony {
+                kp: 0.5,
+                ki: 0.0,
+            }))
+        } else {
+            None
+        };
+        let Some(method) = method else {
+            skipped += 1;
+            continue;
+        };
+        let (e, d) = match find(&o.lines, trial, &method).map(|l| &l.stats) {
+            Some(Ok(st)) => (
+                cell(st.moving.rms(), 3),
+                match (method, st.dev) {
+                    (Method::Peer(_), _) => "–".into(),
+                    (_, Some(d)) => dev_cell(d.rms()),
+                    (_, None) => "0 (reference)".into(),
+                },
+            ),
+            _ => ("–".into(), "–".into()),
+        };
+        let mut r = c.to_vec();
+        r.push(e);
+        r.push(d);
+        rows.push(r);
+    }
+    (rows, skipped)
+}
+
 /// The headline table: the article configuration against the best wGyro and the peers, on
 /// the pooled rows (or the only recording).
 fn summary(s: &mut String, o: &Outcome) {
@@ -760,36 +808,17 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
                  trapezoid, rz 0.01 (form = the cost row's mode when that names a form, else SinTan).\n",
                 o.cost.path
             );
-            let rows: Vec<Vec<String>> = o
-                .cost
-                .rows
-                .iter()
-                .map(|c| {
-                    let form = if c[2].eq_ignore_ascii_case("CotSec") {
-                        Form::CotSec
-                    } else {
-                        Form::SinTan
-                    };
-                    let line = Precision::parse(&c[1]).and_then(|p| {
-                        find(
-                            &o.lines,
-                            &acc_trial,
-                            &Method::Inclino(p, Variant::ARTICLE.with_form(form)),
-                        )
-                    });
-                    let (e, d) = match line.map(|l| &l.stats) {
-                        Some(Ok(st)) => (
-                            cell(st.moving.rms(), 3),
-                            st.dev.map_or("0 (reference)".into(), |d| dev_cell(d.rms())),
-                        ),
-                        _ => ("–".into(), "–".into()),
-                    };
-                    let mut r = c.to_vec();
-                    r.push(e);
-                    r.push(d);
-                    r
-                })
-                .collect();
+            let (rows, skipped) = cost_rows(o, &acc_trial);
+            if skipped > 0 {
+                let _ = writeln!(
+                    s,
+                    "{skipped} rows of the cost table time single primitives (`prim: ...`) and have \
+                     no accuracy of their own; they are left out here. Peers are joined with \
+                     the study's f64 run at the crate's default gains (Madgwick beta 0.1, Mahony \
+                     kp 0.5, ki 0); the harness runs them in f32. A precision such as \
+                     `f32+avr-libc` is joined with the accuracy of `f32`.\n"
+                );
+            }
             md_table(
                 &mut s,
                 &[

@@ -163,7 +163,8 @@ fn generic_csv_with_raw_counts_quaternion_truth_and_cost_join() {
     std::fs::write(
         &cost,
         "chip,precision,mode,metric,per_step,flash_bytes,ram_bytes\n\
-         cortex-m0,I16F16,SinTan,cycles,1234,5678,90\n",
+         cortex-m0,I16F16,SinTan,cycles,1234,5678,90\n\
+         cortex-m0,I16F16,prim: Scalar::atan2,cycles,99,,\n",
     )
     .unwrap();
     let out = tmp.path().join("out");
