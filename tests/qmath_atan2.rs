@@ -42,61 +42,8 @@ fn one_i32(st: &mut Stats, y: i32, x: i32, frac: u32) {
 
 fn sweep_i32(frac: u32, light: bool) -> Stats {
     let mut st = Stats::new(&format!("atan2_i32 frac {frac}"));
-    let (angles, randoms) = if light {
-        (512, 50_000)
-    } else {
-        (4096, 1_000_000)
-    };
-    // Polar grid.
-    for k in 0..31 {
-        for j in 0..4 {
-            let r = (k as f64 + j as f64 / 4.0).exp2();
-            for a in 0..angles {
-                let th = -core::f64::consts::PI
-                    + 2.0 * core::f64::consts::PI * (a as f64 + 0.5) / angles as f64;
-                let x = (r * th.cos())
-                    .round()
-                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
-                let y = (r * th.sin())
-                    .round()
-                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
-                one_i32(&mut st, y, x, frac);
-            }
-        }
-    }
-    // Seeded random pairs.
-    let mut g = Lcg(0x5EED_A7A2 + frac as u64);
-    for _ in 0..randoms {
-        let (y, x) = (g.bits_i32(), g.bits_i32());
+    for (y, x) in atan2_grid_i32(frac, light) {
         one_i32(&mut st, y, x, frac);
-        let (y, x) = (g.scaled_i32(), g.scaled_i32());
-        one_i32(&mut st, y, x, frac);
-    }
-    // Axes, diagonals and the edge grid.
-    let e = edge_values_i32();
-    for &v in &e {
-        one_i32(&mut st, 0, v, frac);
-        one_i32(&mut st, v, 0, frac);
-        one_i32(&mut st, v, v, frac);
-        one_i32(&mut st, v, v.wrapping_neg(), frac);
-    }
-    for &y in &e {
-        for &x in &e {
-            one_i32(&mut st, y, x, frac);
-        }
-    }
-    // Near the origin.
-    for y in -48..=48 {
-        for x in -48..=48 {
-            one_i32(&mut st, y, x, frac);
-        }
-    }
-    // The +-pi cut.
-    for &x in &e {
-        let x = if x > 0 { x.wrapping_neg() } else { x };
-        for y in -8..=8 {
-            one_i32(&mut st, y, x, frac);
-        }
     }
     st
 }
@@ -183,15 +130,6 @@ fn all_y_i16(st: &mut Stats, x: i16, frac: u32) {
     }
 }
 
-fn x_set_i16(stride_all: usize) -> Vec<i16> {
-    let mut xs: Vec<i16> = (-512..=512).collect();
-    xs.extend((i16::MIN..=i16::MAX).step_by(61));
-    xs.extend(edge_values_i16());
-    xs.sort_unstable();
-    xs.dedup();
-    xs.into_iter().step_by(stride_all).collect()
-}
-
 /// Runs the all-`y` sweep for each `x` in `xs` on two threads.
 fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
     let mut st = Stats::new(&format!("atan2_i16 frac {frac}"));
@@ -219,14 +157,14 @@ fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
 
 #[test]
 fn atan2_i4f12_all_y() {
-    let xs = x_set_i16(1);
+    let xs = atan2_x_set_i16(1);
     assert!(xs.len() > 2000);
     sweep_i16(&xs, 12).check(bounds::ATAN2_I4F12, 12);
 }
 
 #[test]
 fn atan2_i16_every_frac() {
-    let xs = x_set_i16(7);
+    let xs = atan2_x_set_i16(7);
     for frac in 8..=13 {
         sweep_i16(&xs, frac).check(bounds::ATAN2_I16_ANY_FRAC, frac);
     }

@@ -170,3 +170,142 @@ pub fn edge_values_i16() -> Vec<i16> {
     v.dedup();
     v
 }
+
+// ----------------------------------------------------------------------------------------
+// Input grids shared by the accuracy tests and the cordic comparison (the same points).
+// ----------------------------------------------------------------------------------------
+
+/// atan2 (y, x) grid for the i32 kernels, described in `tests/qmath_atan2.rs`.
+pub fn atan2_grid_i32(frac: u32, light: bool) -> Vec<(i32, i32)> {
+    let mut v = Vec::new();
+    let (angles, randoms) = if light {
+        (512, 50_000)
+    } else {
+        (4096, 1_000_000)
+    };
+    // Polar grid: 4 radii per octave from 1 to 2^31, `angles` angles each.
+    for k in 0..31 {
+        for j in 0..4 {
+            let r = (k as f64 + j as f64 / 4.0).exp2();
+            for a in 0..angles {
+                let th = -core::f64::consts::PI
+                    + 2.0 * core::f64::consts::PI * (a as f64 + 0.5) / angles as f64;
+                let x = (r * th.cos())
+                    .round()
+                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+                let y = (r * th.sin())
+                    .round()
+                    .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+                v.push((y, x));
+            }
+        }
+    }
+    // Seeded random pairs: full-range bit patterns and random magnitudes.
+    let mut g = Lcg(0x5EED_A7A2 + frac as u64);
+    for _ in 0..randoms {
+        v.push((g.bits_i32(), g.bits_i32()));
+        v.push((g.scaled_i32(), g.scaled_i32()));
+    }
+    // Axes, diagonals and the edge grid.
+    let e = edge_values_i32();
+    for &a in &e {
+        v.push((0, a));
+        v.push((a, 0));
+        v.push((a, a));
+        v.push((a, a.wrapping_neg()));
+    }
+    for &y in &e {
+        for &x in &e {
+            v.push((y, x));
+        }
+    }
+    // Near the origin.
+    for y in -48..=48 {
+        for x in -48..=48 {
+            v.push((y, x));
+        }
+    }
+    // The +-pi cut.
+    for &x in &e {
+        let x = if x > 0 { x.wrapping_neg() } else { x };
+        for y in -8..=8 {
+            v.push((y, x));
+        }
+    }
+    v
+}
+
+/// sin_cos angle grid for the i32 kernels, described in `tests/qmath_sincos.rs`.
+/// `full_range_random = false` draws the random angles from [-8 pi, 8 pi] instead of all
+/// bit patterns (for the cordic comparison: its range reduction loops once per pi).
+pub fn sincos_grid_i32(frac: u32, light: bool, full_range_random: bool) -> Vec<i32> {
+    let mut v = Vec::new();
+    let div = if light { 10 } else { 1 };
+    let lim = (8.0 * core::f64::consts::PI * scale(frac)).min(i32::MAX as f64) as i64;
+    let step = ((2 * lim) / (1_100_000 / div as i64)).max(3);
+    let mut a = -lim;
+    while a <= lim {
+        v.push(a as i32);
+        a += step;
+    }
+    let mut g = Lcg(0x5EED_51C0 + frac as u64);
+    for _ in 0..1_000_000 / div {
+        let b = g.bits_i32();
+        v.push(if full_range_random {
+            b
+        } else {
+            (b as i64 % (lim + 1)) as i32
+        });
+    }
+    let q = core::f64::consts::FRAC_PI_4 * scale(frac);
+    let kmax = if full_range_random {
+        (i32::MAX as f64 / q) as i64
+    } else {
+        32
+    };
+    let mut k = -kmax;
+    while k <= kmax {
+        let c = (k as f64 * q).round() as i64;
+        for d in -3..=3 {
+            let a = c + d;
+            if a >= i32::MIN as i64 && a <= i32::MAX as i64 {
+                v.push(a as i32);
+            }
+        }
+        k += if full_range_random { div as i64 } else { 1 };
+    }
+    for &a in &edge_values_i32() {
+        if full_range_random || (a as i64).abs() <= lim {
+            v.push(a);
+        }
+    }
+    v
+}
+
+/// sqrt / rsqrt input grid for the i32 kernels, described in `tests/qmath_sqrt.rs`.
+pub fn sqrt_grid_i32(frac: u32, light: bool) -> Vec<i32> {
+    let mut v = Vec::new();
+    let div = if light { 16 } else { 1 };
+    let mut x = 0;
+    while x < 1 << 20 {
+        v.push(x);
+        x += div;
+    }
+    let mut g = Lcg(0x5EED_5127 + frac as u64);
+    for _ in 0..1_000_000 / div {
+        v.push(g.bits_i32());
+        v.push(g.scaled_i32());
+    }
+    v.extend(edge_values_i32());
+    v
+}
+
+/// The `x` values swept with all 65 536 `y` for `atan2_i16` (every `stride`-th of them).
+pub fn atan2_x_set_i16(stride: usize) -> Vec<i16> {
+    let mut xs: Vec<i16> = (-512..=512).collect();
+    xs.extend((i16::MIN..=i16::MAX).step_by(61));
+    xs.extend(edge_values_i16());
+    xs.sort_unstable();
+    xs.dedup();
+    xs.into_iter().step_by(stride).collect()
+}

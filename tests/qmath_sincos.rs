@@ -32,36 +32,7 @@ fn one_i32(st: &mut Stats, a: i32, frac: u32) {
 
 fn sweep_i32(frac: u32, light: bool) -> Stats {
     let mut st = Stats::new(&format!("sin_cos_i32 frac {frac}"));
-    let div = if light { 10 } else { 1 };
-    // Dense sweep: about 1.1 million evenly spaced raw angles over [-8 pi, 8 pi] (or the
-    // whole i32 range when it is smaller), stride at least 3.
-    let lim = (8.0 * core::f64::consts::PI * scale(frac)).min(i32::MAX as f64) as i64;
-    let step = ((2 * lim) / (1_100_000 / div as i64)).max(3);
-    let mut a = -lim;
-    while a <= lim {
-        one_i32(&mut st, a as i32, frac);
-        a += step;
-    }
-    // Seeded random bit patterns.
-    let mut g = Lcg(0x5EED_51C0 + frac as u64);
-    for _ in 0..1_000_000 / div {
-        one_i32(&mut st, g.bits_i32(), frac);
-    }
-    // Multiples of pi/4 (all of them the format holds, on a stride when light).
-    let q = core::f64::consts::FRAC_PI_4 * scale(frac);
-    let kmax = (i32::MAX as f64 / q) as i64;
-    let mut k = -kmax;
-    while k <= kmax {
-        let c = (k as f64 * q).round() as i64;
-        for d in -3..=3 {
-            let a = c + d;
-            if a >= i32::MIN as i64 && a <= i32::MAX as i64 {
-                one_i32(&mut st, a as i32, frac);
-            }
-        }
-        k += div as i64;
-    }
-    for &a in &edge_values_i32() {
+    for a in sincos_grid_i32(frac, light, true) {
         one_i32(&mut st, a, frac);
     }
     st

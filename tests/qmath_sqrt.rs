@@ -45,25 +45,9 @@ fn rsqrt_one(st: &mut Stats, x: i32, frac: u32) {
 fn sweep_i32(frac: u32, light: bool) -> (Stats, Stats) {
     let mut sq = Stats::new(&format!("sqrt_i32 frac {frac}"));
     let mut rs = Stats::new(&format!("rsqrt_i32 frac {frac} all x"));
-    let div = if light { 16 } else { 1 };
-    let mut x = 0;
-    while x < 1 << 20 {
+    for x in sqrt_grid_i32(frac, light) {
         sqrt_one(&mut sq, x, frac);
         rsqrt_one(&mut rs, x, frac);
-        x += div;
-    }
-    let mut g = Lcg(0x5EED_5127 + frac as u64);
-    for _ in 0..1_000_000 / div {
-        let a = g.bits_i32();
-        let b = g.scaled_i32();
-        sqrt_one(&mut sq, a, frac);
-        sqrt_one(&mut sq, b, frac);
-        rsqrt_one(&mut rs, a, frac);
-        rsqrt_one(&mut rs, b, frac);
-    }
-    for &v in &edge_values_i32() {
-        sqrt_one(&mut sq, v, frac);
-        rsqrt_one(&mut rs, v, frac);
     }
     (sq, rs)
 }
