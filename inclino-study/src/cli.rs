@@ -269,7 +269,8 @@ fn inputs(m: &ArgMatches) -> Result<(Vec<Recording>, Vec<String>), String> {
         .get_many::<String>("data")
         .map(|v| v.map(PathBuf::from).collect())
         .unwrap_or_default();
-    let mut paths: Vec<PathBuf> = Vec::new();
+    // Each path with the name it is shown under.
+    let mut paths: Vec<(PathBuf, String)> = Vec::new();
     if given.is_empty() {
         if m.get_flag("no-shared") {
             log.push("skipped: ../shared/data/broad (--no-shared)".into());
@@ -277,8 +278,15 @@ fn inputs(m: &ArgMatches) -> Result<(Vec<Recording>, Vec<String>), String> {
             let cands = default_broad_dirs();
             match cands.iter().find(|p| p.is_dir()) {
                 Some(dir) => {
-                    log.push(format!("used: the BROAD trials in {}", shown(dir)));
-                    paths.extend(data::expand_path(dir).map_err(|e| e.to_string())?);
+                    eprintln!("input directory: {}", shown(dir));
+                    log.push("used: the BROAD trials in ../shared/data/broad beside the repository".into());
+                    for p in data::expand_path(dir).map_err(|e| e.to_string())? {
+                        let name = p
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default();
+                        paths.push((p, format!("../shared/data/broad/{name}")));
+                    }
                 }
                 None => log.push(format!(
                     "skipped: ../shared/data/broad — not found (looked in {}); give --data to add recordings",
@@ -297,10 +305,13 @@ fn inputs(m: &ArgMatches) -> Result<(Vec<Recording>, Vec<String>), String> {
             if found.is_empty() {
                 return Err(format!("{}: no .csv files in this directory", g.display()));
             }
-            paths.extend(found);
+            paths.extend(found.into_iter().map(|p| {
+                let d = p.display().to_string();
+                (p, d)
+            }));
         }
     }
-    for p in paths {
+    for (p, display) in paths {
         // With --format auto, BROAD headers are read as BROAD and other files with the
         // generic flags.
         let text_spec = match (&spec, &generic) {
@@ -321,7 +332,7 @@ fn inputs(m: &ArgMatches) -> Result<(Vec<Recording>, Vec<String>), String> {
         log.push(format!(
             "used: {} — {}, {} rows ({} with truth, {} moving with truth)",
             r.name,
-            shown(&p),
+            display,
             r.rows.len(),
             r.rows_with_truth(),
             r.moving_rows_with_truth()

@@ -88,7 +88,7 @@ pub fn error_over_time(o: &Outcome, rec: usize, path: &Path) -> PlotResult {
             format!(
                 "{}: inclination error over time (max per {:.2} s bucket)",
                 o.recs[rec].name,
-                (t1 - t0) / 1500.0
+                (t1 - t0) / 1000.0
             ),
             ("sans-serif", 18),
         )

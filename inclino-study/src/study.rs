@@ -235,7 +235,7 @@ pub struct JobResult {
 }
 
 /// Largest number of points in a plotted series.
-const SERIES_POINTS: usize = 1500;
+const SERIES_POINTS: usize = 1000;
 
 struct SeriesBuilder {
     bucket: usize,
