@@ -185,7 +185,7 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
                 (if v > 0.0 { lo.min(v) } else { lo }, hi.max(v))
             });
         let lo = if lo.is_finite() { lo / 3.0 } else { 1e-6 };
-        let hi = (hi * 3.0).max(lo * 10.0);
+        let hi = (hi * 30.0).max(lo * 10.0);
         let mut chart = b.build_cartesian_2d(xr, (lo..hi).log_scale()).map_err(e)?;
         chart
             .configure_mesh()
@@ -222,7 +222,7 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             .iter()
             .flat_map(|l| l.1.iter())
             .fold(1.0f64, |m, &(_, v)| m.max(v))
-            * 1.1;
+            * 1.45;
         let mut chart = b.build_cartesian_2d(xr, 0.0..hi).map_err(e)?;
         chart
             .configure_mesh()
@@ -277,7 +277,7 @@ pub fn wgyro_sweep(o: &Outcome, path: &Path) -> PlotResult {
         .iter()
         .flat_map(|l| l.1.iter())
         .fold(1.0f64, |m, &(_, v)| m.max(v))
-        * 1.1;
+        * 1.45;
     let root = SVGBackend::new(path, (900, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let w0 = W_SWEEP[0] * 0.8;
@@ -311,7 +311,7 @@ pub fn wgyro_sweep(o: &Outcome, path: &Path) -> PlotResult {
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::UpperLeft)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
