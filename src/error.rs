@@ -15,6 +15,12 @@ pub enum ConfigError {
     TimeStep,
     /// A gyro channel index of the axis map is not 0, 1 or 2.
     AxisIndex,
+    /// A time constant (`time_constant_s`, `accel_lpf_s`) is not finite and > 0.
+    TimeConstant,
+    /// The acceleration gate is not finite and > 0.
+    AccelGate,
+    /// A gyro-bias setting is negative or not finite (thresholds must be > 0).
+    GyroBias,
     /// The ADC or sensor bit depth is outside 1..=24 (ADC) or 2..=32 (digital).
     BitDepth,
     /// The ADC reference voltage is not finite and > 0.
@@ -36,6 +42,9 @@ impl fmt::Display for ConfigError {
             ConfigError::RzThreshold => "rz_threshold must be finite and in [0, 1)",
             ConfigError::TimeStep => "time step must be finite, > 0 s and <= 1 s",
             ConfigError::AxisIndex => "gyro channel index must be 0, 1 or 2",
+            ConfigError::TimeConstant => "time constants must be finite and > 0 s",
+            ConfigError::AccelGate => "acceleration gate must be finite and > 0 g",
+            ConfigError::GyroBias => "gyro-bias settings must be finite, thresholds > 0",
             ConfigError::BitDepth => "bit depth out of range (ADC 1..=24, digital 2..=32)",
             ConfigError::Vref => "ADC reference voltage must be finite and > 0",
             ConfigError::ZeroLevel => "zero level must be finite and within the ADC range",

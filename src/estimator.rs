@@ -62,34 +62,118 @@ impl Default for AxisMap {
     }
 }
 
+/// What the gyro path computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Mode {
+    /// The article's method: projection angles by atan2, integrated with
+    /// `RateAxz`, `RateAyz`, back to a vector by form A or form B, with the
+    /// Rz ≈ 0 fallback.
+    #[default]
+    Article,
+    /// Beyond the article: the exact first-order update of the gravity vector in
+    /// the sensor frame with all three gyro axes, `Rgyro = R + (R × ω)·T`
+    /// (from `dR/dt = −ω × R`), inside the same weighted average. No trigonometry,
+    /// no fallback, no division; `form`, `rz_threshold` and `axis_map` are unused.
+    Rotation,
+}
+
+/// Gyro zero-rate (bias) estimation: a start-up calibration with the device held
+/// still (the article's advice) and, optionally, an online update while at rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GyroBias {
+    /// Length of the start-up calibration, s (≥ 0): for this long after the first
+    /// sample the bias follows the gyro with a time constant of a quarter of it,
+    /// whenever the rest detector agrees.
+    pub startup_s: f64,
+    /// Time constant of the online update while at rest, s (`None`: start-up only).
+    pub online_tau_s: Option<f64>,
+    /// Rest detector: every `|ω − bias|` below this, rad/s.
+    pub still_rate_rad_s: f64,
+    /// Rest detector: `||Racc| − 1|` below this, g.
+    pub still_accel_g: f64,
+    /// Rest detector: both conditions held for this long, s (online update only).
+    pub still_time_s: f64,
+}
+
+impl Default for GyroBias {
+    /// 1 s start-up, online with τ = 20 s after 0.5 s at rest, rest below
+    /// 0.05 rad/s (2.9 deg/s) and 0.05 g.
+    fn default() -> Self {
+        GyroBias {
+            startup_s: 1.0,
+            online_tau_s: Some(20.0),
+            still_rate_rad_s: 0.05,
+            still_accel_g: 0.05,
+            still_time_s: 0.5,
+        }
+    }
+}
+
 /// Estimator settings. Validated by [`Estimator::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
-    /// Form A or form B for `RxGyro`, `RyGyro`.
+    /// The article's method or the rotation update.
+    pub mode: Mode,
+    /// Form A or form B for `RxGyro`, `RyGyro` (article mode).
     pub form: Form,
     /// How much the gyro is trusted over the accelerometer, `wGyro ≥ 0`
     /// (dimensionless; the article suggests 5..20 at low sample rates).
     pub w_gyro: f64,
+    /// The weight as a time constant instead, s: `τ = T·(1 + wGyro)`, so
+    /// `1/(1 + wGyro) = T/τ` follows the time step and one setting works at any
+    /// sample rate. When set, `w_gyro` is unused.
+    pub time_constant_s: Option<f64>,
     /// Integrate the average of this and the previous rate (trapezoid rule,
     /// exact for a constant time step) instead of this rate alone.
     pub trapezoid: bool,
     /// Fall back to `Rgyro = Rest(n−1)` when `|RzEst(n−1)|` is below this, or
     /// when `|cos|` of an integrated angle is (the angle reached ±90°).
-    /// Unit-vector units, in `[0, 1)`.
+    /// Unit-vector units, in `[0, 1)` (article mode).
     pub rz_threshold: f64,
-    /// Which gyro channels give `RateAxz` and `RateAyz`.
+    /// Which gyro channels give `RateAxz` and `RateAyz` (article mode).
     pub axis_map: AxisMap,
+    /// Estimate and subtract the gyro bias (`None`: rates used as given).
+    pub gyro_bias: Option<GyroBias>,
+    /// Acceleration gating: ignore the accelerometer in a step where `||Racc| − 1|`
+    /// exceeds this, g (`None`: always use it).
+    pub accel_gate_g: Option<f64>,
+    /// Low-pass the accelerometer with this time constant, s, in a frame turned
+    /// with the gyro (so gravity stays put while linear accelerations average
+    /// out), and correct toward the filtered direction (`None`: raw samples).
+    pub accel_lpf_s: Option<f64>,
 }
 
 impl Default for Config {
-    /// Form A, `wGyro = 10`, no trapezoid, threshold 0.01, right-handed axes.
+    /// The article: form A, `wGyro = 10`, no trapezoid, threshold 0.01,
+    /// right-handed axes, no bias estimation, no gating, no low-pass.
     fn default() -> Self {
         Config {
+            mode: Mode::Article,
             form: Form::SinTan,
             w_gyro: 10.0,
+            time_constant_s: None,
             trapezoid: false,
             rz_threshold: 0.01,
             axis_map: AxisMap::RIGHT_HANDED,
+            gyro_bias: None,
+            accel_gate_g: None,
+            accel_lpf_s: None,
+        }
+    }
+}
+
+impl Config {
+    /// The rotation mode with the settings tuned on the five BROAD trials
+    /// (docs/BEYOND.md): `τ = 1 s`, the accelerometer low-passed with 1.5 s in
+    /// the gyro-turned frame, gyro bias estimation with its defaults, trapezoid rule.
+    pub fn rotation() -> Self {
+        Config {
+            mode: Mode::Rotation,
+            time_constant_s: Some(1.0),
+            trapezoid: true,
+            gyro_bias: Some(GyroBias::default()),
+            accel_lpf_s: Some(1.5),
+            ..Config::default()
         }
     }
 }
@@ -138,30 +222,80 @@ pub struct Output<T> {
     /// The accelerometer sample was zero, NaN or infinite and was not used
     /// (this step used the gyro alone; before initialization, nothing changed).
     pub accel_rejected: bool,
+    /// The accelerometer sample was valid but gated out (`||Racc| − 1|` above
+    /// `accel_gate_g`): this step used the gyro alone.
+    pub accel_gated: bool,
     /// A gyro rate was NaN or infinite; `Rgyro = Rest(n−1)` was used instead.
     pub gyro_rejected: bool,
     /// The state holds an estimate (a valid accelerometer sample has been seen).
     pub initialized: bool,
 }
 
+/// Settings that do not depend on the time step, in the numeric type.
 #[derive(Clone, Copy, Debug)]
 struct Params<T: Scalar> {
+    mode: Mode,
     form: Form,
     trapezoid: bool,
     rz_threshold: T,
+    axis_map: AxisMap,
+    w_gyro: f64,
+    time_constant_s: Option<f64>,
+    accel_gate: Option<T>,
+    accel_lpf_s: Option<f64>,
+    bias: Option<BiasParams<T>>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct BiasParams<T> {
+    config: GyroBias,
+    still_rate: T,
+    still_accel: T,
+}
+
+/// Constants that follow from the time step, computed when it changes (once,
+/// for a constant step).
+#[derive(Clone, Copy, Debug)]
+struct Derived<T: Scalar> {
+    /// The time step they were computed for.
+    dt: T::Coef,
     /// `1 / (1 + wGyro)` and `wGyro / (1 + wGyro)`.
     w_acc: T::Coef,
     w_gyr: T::Coef,
-    axis_map: AxisMap,
+    /// Low-pass step `T/τ`.
+    lpf: T::Coef,
+    /// `2T·wg` and `T·wg` with `wg = wGyro/(1 + wGyro)`, `2T`, and `−1/2` (rotation mode).
+    two_dt_w_gyr: T::Coef,
+    dt_w_gyr: T::Coef,
+    two_dt: T::Coef,
+    minus_half: T::Coef,
+    /// Bias update steps `T/τ` at start-up and online.
+    bias_startup: T::Coef,
+    bias_online: T::Coef,
+    startup_steps: u32,
+    still_steps: u32,
 }
 
-/// The estimator state: `Rest(n−1)` and, for the trapezoid rule, the previous rates.
+/// The estimator state: `Rest(n−1)`, the previous rates (trapezoid rule), the
+/// gyro bias, the filtered accelerometer and the rest detector.
 #[derive(Clone, Copy, Debug)]
 pub struct Estimator<T: Scalar> {
     params: Params<T>,
+    derived: Option<Derived<T>>,
     rest: [T; 3],
-    prev_rates: [T; 2],
+    /// `Rest` with guard bits (rotation mode).
+    rest_acc: [T::Acc; 3],
+    /// The previous bias-corrected gyro reading, rad/s.
+    prev_gyro: [T; 3],
+    bias: [T::Acc; 3],
+    acc_lpf: [T::Acc; 3],
+    steps: u32,
+    still_steps: u32,
     initialized: bool,
+}
+
+fn finite_positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
 }
 
 impl<T: Scalar> Estimator<T> {
@@ -180,20 +314,110 @@ impl<T: Scalar> Estimator<T> {
         if map.rate_axz.index > 2 || map.rate_ayz.index > 2 {
             return Err(ConfigError::AxisIndex);
         }
-        let not_rep = ConfigError::NotRepresentable;
-        Ok(Estimator {
+        if !config.time_constant_s.is_none_or(finite_positive)
+            || !config.accel_lpf_s.is_none_or(finite_positive)
+        {
+            return Err(ConfigError::TimeConstant);
+        }
+        if !config.accel_gate_g.is_none_or(finite_positive) {
+            return Err(ConfigError::AccelGate);
+        }
+        let bias = match config.gyro_bias {
+            None => None,
+            Some(b) => {
+                let ok = b.startup_s.is_finite()
+                    && b.startup_s >= 0.0
+                    && b.online_tau_s.is_none_or(finite_positive)
+                    && finite_positive(b.still_rate_rad_s)
+                    && finite_positive(b.still_accel_g)
+                    && b.still_time_s.is_finite()
+                    && b.still_time_s >= 0.0;
+                if !ok {
+                    return Err(ConfigError::GyroBias);
+                }
+                Some(BiasParams {
+                    config: b,
+                    still_rate: T::from_f64(b.still_rate_rad_s),
+                    still_accel: T::from_f64(b.still_accel_g),
+                })
+            }
+        };
+        let est = Estimator {
             params: Params {
+                mode: config.mode,
                 form: config.form,
                 trapezoid: config.trapezoid,
                 rz_threshold: T::from_f64(thr),
-                w_acc: T::coef(1.0 / (1.0 + w), 0.0).ok_or(not_rep)?,
-                w_gyr: T::coef(w / (1.0 + w), 0.0).ok_or(not_rep)?,
                 axis_map: map,
+                w_gyro: w,
+                time_constant_s: config.time_constant_s,
+                accel_gate: config.accel_gate_g.map(T::from_f64),
+                accel_lpf_s: config.accel_lpf_s,
+                bias,
             },
+            derived: None,
             rest: [T::ZERO, T::ZERO, T::ONE],
-            prev_rates: [T::ZERO; 2],
+            rest_acc: [T::ZERO, T::ZERO, T::ONE].map(T::to_acc),
+            prev_gyro: [T::ZERO; 3],
+            bias: [T::ZERO; 3].map(T::to_acc),
+            acc_lpf: [T::ZERO; 3].map(T::to_acc),
+            steps: 0,
+            still_steps: 0,
             initialized: false,
+        };
+        // Check once that the weights are representable at a typical step.
+        est.derive(0.01).ok_or(ConfigError::NotRepresentable)?;
+        Ok(est)
+    }
+
+    /// The constants for a time step of `dt` seconds.
+    fn derive(&self, dt: f64) -> Option<Derived<T>> {
+        let p = &self.params;
+        let step = |tau: Option<f64>| (dt / tau.unwrap_or(f64::INFINITY)).min(1.0);
+        let w_acc = match p.time_constant_s {
+            Some(tau) => step(Some(tau)),
+            None => 1.0 / (1.0 + p.w_gyro),
+        };
+        let (startup_s, online, still_s) = match &p.bias {
+            Some(b) => (
+                b.config.startup_s,
+                b.config.online_tau_s,
+                b.config.still_time_s,
+            ),
+            None => (0.0, None, 0.0),
+        };
+        let steps = |s: f64| libm::ceil(s / dt).min(u32::MAX as f64) as u32;
+        Some(Derived {
+            dt: T::coef(dt, 0.0)?,
+            w_acc: T::coef(w_acc, 0.0)?,
+            w_gyr: T::coef(1.0 - w_acc, 0.0)?,
+            two_dt_w_gyr: T::coef(2.0 * dt * (1.0 - w_acc), 0.0)?,
+            dt_w_gyr: T::coef(dt * (1.0 - w_acc), 0.0)?,
+            two_dt: T::coef(2.0 * dt, 0.0)?,
+            minus_half: T::coef(-0.5, 0.0)?,
+            lpf: T::coef(step(p.accel_lpf_s), 0.0)?,
+            bias_startup: T::coef(step(Some(startup_s / 4.0)), 0.0)?,
+            bias_online: T::coef(step(online), 0.0)?,
+            startup_steps: steps(startup_s),
+            still_steps: steps(still_s),
         })
+    }
+
+    /// The constants for `dt`, recomputed (in floating point) only when the
+    /// step differs from the last one.
+    fn derived_for(&mut self, dt: &TimeStep<T>) -> Option<Derived<T>> {
+        match self.derived {
+            Some(d) if d.dt == dt.coef => Some(d),
+            _ => {
+                self.derived = self.derive(dt.seconds);
+                self.derived
+            }
+        }
+    }
+
+    /// The current gyro bias estimate, rad/s (zero without bias estimation).
+    pub fn gyro_bias(&self) -> [T; 3] {
+        self.bias.map(T::from_acc)
     }
 
     /// `Rest`: the current unit "up" vector in the sensor frame (`[0, 0, 1]`
@@ -208,13 +432,15 @@ impl<T: Scalar> Estimator<T> {
     }
 
     /// Sets `Rest` to `v / |v|` and marks the state initialized; the previous
-    /// rates (trapezoid rule) are set to `prev_rates` (`[RateAxz, RateAyz]`, rad/s).
-    /// Returns `false`, changing nothing, when `v` is zero or not finite.
-    pub fn set_state(&mut self, v: [T; 3], prev_rates: [T; 2]) -> bool {
+    /// gyro reading (trapezoid rule) is set to `prev_gyro` (`[ω_x, ω_y, ω_z]`,
+    /// rad/s, bias already removed). Returns `false`, changing nothing, when `v`
+    /// is zero or not finite or `prev_gyro` is not finite.
+    pub fn set_state(&mut self, v: [T; 3], prev_gyro: [T; 3]) -> bool {
         match T::normalize3(v) {
-            Some((unit, _)) if prev_rates.iter().all(|r| r.is_finite()) => {
-                self.rest = unit;
-                self.prev_rates = prev_rates;
+            Some((unit, _)) if prev_gyro.iter().all(|r| r.is_finite()) => {
+                self.set_rest(unit);
+                self.prev_gyro = prev_gyro;
+                self.acc_lpf = unit.map(T::to_acc);
                 self.initialized = true;
                 true
             }
@@ -255,7 +481,7 @@ impl<T: Scalar> Estimator<T> {
     ///
     /// * `accel`: `Racc(n)`, the accelerometer reading, g, sensor frame.
     /// * `gyro`: the gyro reading `[ω_x, ω_y, ω_z]`, rad/s, sensor frame;
-    ///   the axis map picks `RateAxz`, `RateAyz` from it.
+    ///   in article mode the axis map picks `RateAxz`, `RateAyz` from it.
     /// * `dt`: `T`, the time since the previous sample.
     ///
     /// Never panics. Bad samples have a defined outcome, flagged in the output,
@@ -263,26 +489,38 @@ impl<T: Scalar> Estimator<T> {
     /// * accelerometer zero (free fall), NaN or infinite: the gyro step still
     ///   happens and `Rest(n) = Rgyro` (before initialization: nothing changes);
     /// * a gyro rate NaN or infinite: `Rgyro = Rest(n−1)`, and the previous
-    ///   rates are kept for the trapezoid rule;
+    ///   rates and the bias are kept;
     /// * the first valid accelerometer sample sets `Rest = Racc / |Racc|`.
     pub fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: &TimeStep<T>) -> Output<T> {
         let acc = T::normalize3(accel);
         let gyro_ok = gyro.iter().all(|g| g.is_finite());
-        let rates = self.map_rates(gyro);
         let mut out = Output {
             rest: self.rest,
             accel_norm: acc.map_or(T::ZERO, |(_, n)| n),
             fallback: false,
             accel_rejected: acc.is_none(),
+            accel_gated: false,
             gyro_rejected: !gyro_ok,
             initialized: self.initialized,
         };
+        let Some(d) = self.derived_for(dt) else {
+            return out; // unreachable: new() checked the constants can be built
+        };
+        let gyro = if gyro_ok {
+            self.track_bias(gyro, acc.map(|(_, n)| n), &d);
+            sub3(gyro, self.gyro_bias())
+        } else {
+            gyro
+        };
+        self.steps = self.steps.saturating_add(1);
+
         if !self.initialized {
             if let Some((unit, _)) = acc {
-                self.rest = unit;
+                self.set_rest(unit);
+                self.acc_lpf = accel.map(T::to_acc);
                 self.initialized = true;
                 if gyro_ok {
-                    self.prev_rates = rates;
+                    self.prev_gyro = gyro;
                 }
                 out.rest = unit;
                 out.initialized = true;
@@ -290,40 +528,140 @@ impl<T: Scalar> Estimator<T> {
             return out;
         }
 
-        let rgyro = if gyro_ok {
-            let step_rates = if self.params.trapezoid {
-                [
-                    rates[0].half().add_s(self.prev_rates[0].half()),
-                    rates[1].half().add_s(self.prev_rates[1].half()),
-                ]
-            } else {
-                rates
-            };
-            self.prev_rates = rates;
-            match self.rgyro(step_rates, dt) {
-                Some(r) => r,
-                None => {
-                    out.fallback = true;
-                    self.rest
-                }
-            }
+        // The rates of this step (trapezoid: the mean of this and the previous).
+        let rates = if self.params.trapezoid && gyro_ok {
+            [0, 1, 2].map(|i| gyro[i].half().add_s(self.prev_gyro[i].half()))
         } else {
-            self.rest
+            gyro
+        };
+        if gyro_ok {
+            self.prev_gyro = gyro;
+        }
+
+        // The accelerometer's vote: the sample, unless gated out, or its low-pass
+        // in the gyro-turned frame.
+        let gated = match (&acc, self.params.accel_gate) {
+            (Some((_, n)), Some(gate)) => n.sub_s(T::ONE).abs_s() > gate,
+            _ => false,
+        };
+        out.accel_gated = gated;
+        let usable = acc.is_some() && !gated;
+        let vote = if self.params.accel_lpf_s.is_some() {
+            let mut lpf = self.acc_lpf;
+            if gyro_ok {
+                lpf = turn(lpf, rates, &d.dt, &d.two_dt, &d.dt);
+            }
+            if usable {
+                let now = lpf.map(T::from_acc);
+                lpf = [0, 1, 2].map(|i| T::acc_mul_add(lpf[i], accel[i].sub_s(now[i]), &d.lpf));
+            }
+            self.acc_lpf = lpf;
+            T::normalize3(lpf.map(T::from_acc))
+                .map(|(u, _)| u)
+                .filter(|_| usable)
+        } else {
+            acc.map(|(u, _)| u).filter(|_| usable)
         };
 
-        // Rest(n) = (Racc + Rgyro·wGyro) / (1 + wGyro), then normalized.
-        let blend = match acc {
-            Some((a, _)) => {
-                let (wa, wg) = (&self.params.w_acc, &self.params.w_gyr);
-                [0, 1, 2].map(|i| a[i].mul_add_coef(wa).add_s(rgyro[i].mul_add_coef(wg)))
+        if !gyro_ok {
+            // Rgyro = Rest(n-1): the average moves Rest toward the vote alone.
+            self.blend(vote, self.rest, &d);
+        } else {
+            match self.params.mode {
+                Mode::Article => {
+                    let rgyro = match self.rgyro(self.map_rates(rates), dt) {
+                        Some(r) => r,
+                        None => {
+                            out.fallback = true;
+                            self.rest
+                        }
+                    };
+                    self.blend(vote, rgyro, &d);
+                }
+                Mode::Rotation => self.rotation_step(vote, rates, &d),
             }
-            None => rgyro,
-        };
-        if let Some((unit, _)) = T::normalize3(blend).or_else(|| T::normalize3(rgyro)) {
-            self.rest = unit;
         }
         out.rest = self.rest;
         out
+    }
+
+    /// Sets `Rest` (a unit vector) and its accumulator.
+    fn set_rest(&mut self, unit: [T; 3]) {
+        self.rest = unit;
+        self.rest_acc = unit.map(T::to_acc);
+    }
+
+    /// Steps 6–7: `Rest(n) = (Racc + Rgyro·wGyro) / (1 + wGyro)`, normalized.
+    fn blend(&mut self, vote: Option<[T; 3]>, rgyro: [T; 3], d: &Derived<T>) {
+        let mixed = match vote {
+            Some(a) => [0, 1, 2].map(|i| {
+                a[i].mul_add_coef(&d.w_acc)
+                    .add_s(rgyro[i].mul_add_coef(&d.w_gyr))
+            }),
+            None => rgyro,
+        };
+        if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
+            self.set_rest(unit);
+        }
+    }
+
+    /// The rotation mode's step, in the accumulator's precision:
+    /// `Rest(n) = normalize(wa·Racc + wg·Rgyro)` with `Rgyro = R + R×d + ½(R×d)×d`,
+    /// the turn of `R` by `d = ω·T` to second order (a third-order term was
+    /// measured to change nothing on BROAD), which to first order in the weights
+    /// is `R + wg·(Rgyro − R) + wa·(Racc − R)`. The first-order turn and the
+    /// correction are added to the accumulator (so increments below an LSB are
+    /// kept); the length is then pulled back to 1 by a Newton step,
+    /// `R ← R − R·(|R|² − 1)/2`, and the output is normalized exactly.
+    fn rotation_step(&mut self, vote: Option<[T; 3]>, rates: [T; 3], d: &Derived<T>) {
+        let r = self.rest;
+        let mut acc = turn(self.rest_acc, rates, &d.dt, &d.two_dt_w_gyr, &d.dt_w_gyr);
+        if let Some(a) = vote {
+            for i in 0..3 {
+                acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
+            }
+        }
+        let now = acc.map(T::from_acc);
+        let len_err = dot(now, now).sub_s(T::ONE);
+        for i in 0..3 {
+            acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
+        }
+        match T::normalize3(acc.map(T::from_acc)) {
+            Some((unit, _)) => {
+                self.rest = unit;
+                self.rest_acc = acc;
+                // A length far from 1 (a saturated step) restarts the accumulator.
+                if len_err.abs_s() > T::ONE.half().half() {
+                    self.rest_acc = unit.map(T::to_acc);
+                }
+            }
+            None => self.rest_acc = self.rest.map(T::to_acc),
+        }
+    }
+
+    /// The rest detector and the bias update, on a valid gyro reading.
+    fn track_bias(&mut self, gyro: [T; 3], accel_norm: Option<T>, d: &Derived<T>) {
+        let Some(b) = &self.params.bias else {
+            return;
+        };
+        let dev = sub3(gyro, self.gyro_bias());
+        let still = dev.iter().all(|x| x.abs_s() < b.still_rate)
+            && accel_norm.is_some_and(|n| n.sub_s(T::ONE).abs_s() < b.still_accel);
+        self.still_steps = if still {
+            self.still_steps.saturating_add(1)
+        } else {
+            0
+        };
+        let step = if self.steps < d.startup_steps {
+            &d.bias_startup
+        } else if b.config.online_tau_s.is_some() && self.still_steps >= d.still_steps {
+            &d.bias_online
+        } else {
+            return;
+        };
+        if still {
+            self.bias = [0, 1, 2].map(|i| T::acc_mul_add(self.bias[i], dev[i], step));
+        }
     }
 
     /// The article's steps 1–4 from the current state: `Rgyro`, the estimate of
@@ -367,6 +705,53 @@ impl<T: Scalar> Estimator<T> {
         let gz = with_sign(radicand.sqrt(), rz);
         Some([gx, gy, gz])
     }
+}
+
+/// `a − b`, per component.
+#[inline]
+fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+    [a[0].sub_s(b[0]), a[1].sub_s(b[1]), a[2].sub_s(b[2])]
+}
+
+/// Turns an accumulated vector `v` fixed in the earth frame as the sensor turns
+/// at `w` (rad/s) for a step `T`: `v + k1·(v×ω/2) + k2·(v×ω/2)×(ω·T)`. With
+/// `k1 = 2T`, `k2 = T` this is the turn to second order, `v + v×d + ½(v×d)×d`
+/// with `d = ω·T` (`dv/dt = −ω × v`); the rotation mode scales both by its
+/// weight. `ω/2` keeps `|v×ω/2|` inside a ±8 format for any `ω` it can hold;
+/// the second term is formed from `v×ω`, not `v×d` (a few LSB at slow rates),
+/// to keep its precision; without it the part of `v` across `ω` would grow by
+/// `|d|²/2` per step and tilt the vector.
+#[inline]
+fn turn<T: Scalar>(
+    v: [T::Acc; 3],
+    w: [T; 3],
+    dt: &T::Coef,
+    k1: &T::Coef,
+    k2: &T::Coef,
+) -> [T::Acc; 3] {
+    let now = v.map(T::from_acc);
+    let first = cross(now, w.map(T::half)); // v × ω/2
+    let step = w.map(|x| x.mul_add_coef(dt)); // d = ω·T, rad
+    let second = cross(first, step);
+    [0, 1, 2].map(|i| T::acc_mul_add(T::acc_mul_add(v[i], first[i], k1), second[i], k2))
+}
+
+/// `a × b`.
+#[inline]
+fn cross<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+    [
+        a[1].mul_s(b[2]).sub_s(a[2].mul_s(b[1])),
+        a[2].mul_s(b[0]).sub_s(a[0].mul_s(b[2])),
+        a[0].mul_s(b[1]).sub_s(a[1].mul_s(b[0])),
+    ]
+}
+
+/// `a · b`.
+#[inline]
+fn dot<T: Scalar>(a: [T; 3], b: [T; 3]) -> T {
+    a[0].mul_s(b[0])
+        .add_s(a[1].mul_s(b[1]))
+        .add_s(a[2].mul_s(b[2]))
 }
 
 /// `|magnitude|` with the sign of `sign_of` (+ for zero).

@@ -40,7 +40,9 @@ pub mod scalar;
 pub mod units;
 
 pub use error::{ConfigError, ReadingError};
-pub use estimator::{AxisMap, Config, Estimator, Form, GyroChannel, Output, TimeStep};
+pub use estimator::{
+    AxisMap, Config, Estimator, Form, GyroBias, GyroChannel, Mode, Output, TimeStep,
+};
 pub use scalar::Scalar;
 
 /// The README's examples, compiled and run as doctests.

@@ -42,7 +42,7 @@ pub trait Scalar: Copy + PartialOrd + core::fmt::Debug + sealed::Sealed + 'stati
 
     /// A precomputed coefficient pair `(k, b)` for [`Scalar::mul_add_coef`] and
     /// [`Scalar::count_mul_add`], held with more precision than `Self` itself.
-    type Coef: Copy + core::fmt::Debug;
+    type Coef: Copy + core::fmt::Debug + PartialEq;
 
     /// Converts from `f64`, rounding to nearest and saturating; NaN gives 0.
     /// For set-up and host code: on an FPU-less chip it costs soft-float calls.
@@ -89,6 +89,19 @@ pub trait Scalar: Copy + PartialOrd + core::fmt::Debug + sealed::Sealed + 'stati
     fn mul_add_coef(self, c: &Self::Coef) -> Self;
     /// `n * k + b` with a coefficient from [`Scalar::count_coef`], saturating.
     fn count_mul_add(n: i32, c: &Self::Coef) -> Self;
+
+    /// An accumulator: the value with guard bits (16 more fractional bits for
+    /// 16-bit formats, 32 more for 32-bit formats; the type itself for floats),
+    /// for state that moves by less than an LSB per step (a filter with a long
+    /// time constant at a high sample rate).
+    type Acc: Copy + core::fmt::Debug;
+    /// The exact accumulator of a value.
+    fn to_acc(self) -> Self::Acc;
+    /// The accumulator rounded to nearest, saturating.
+    fn from_acc(a: Self::Acc) -> Self;
+    /// `a + x * k` in the accumulator's precision, saturating; `k` is the
+    /// coefficient's slope (its offset is ignored: use coefficients with `b = 0`).
+    fn acc_mul_add(a: Self::Acc, x: Self, c: &Self::Coef) -> Self::Acc;
 }
 
 /// The coefficient of a float type: `x * k + b`.
@@ -269,6 +282,19 @@ macro_rules! float_scalar {
             fn count_mul_add(n: i32, c: &Self::Coef) -> Self {
                 n as $t * c.k + c.b
             }
+            type Acc = $t;
+            #[inline]
+            fn to_acc(self) -> Self::Acc {
+                self
+            }
+            #[inline]
+            fn from_acc(a: Self::Acc) -> Self {
+                a
+            }
+            #[inline]
+            fn acc_mul_add(a: Self::Acc, x: Self, c: &Self::Coef) -> Self::Acc {
+                a + x * c.k
+            }
         }
     };
 }
@@ -422,6 +448,36 @@ macro_rules! fixed_scalar {
             #[inline]
             fn count_mul_add(n: i32, c: &Self::Coef) -> Self {
                 Self::from_bits(sat::<$bits, i64>(c.apply_wide(n as i64)))
+            }
+            type Acc = $wide;
+            #[inline]
+            fn to_acc(self) -> Self::Acc {
+                (self.to_bits() as $wide) << <$bits>::BITS
+            }
+            #[inline]
+            fn from_acc(a: Self::Acc) -> Self {
+                // The high half, rounded: always within the backing type.
+                let r = a.saturating_add(1 << (<$bits>::BITS - 1)) >> <$bits>::BITS;
+                Self::from_bits(sat::<$bits, $wide>(r))
+            }
+            #[inline]
+            fn acc_mul_add(a: Self::Acc, x: Self, c: &Self::Coef) -> Self::Acc {
+                // x·mant is exact in the wide type for 32-bit formats (31 × 31 bits)
+                // and for 16-bit ones (15 × 15 bits); it is in units of 2^-shift
+                // raw bits, the accumulator in 2^-BITS raw bits.
+                let m = <$wide>::try_from(c.mant).unwrap_or(if c.mant < 0 {
+                    <$wide>::MIN
+                } else {
+                    <$wide>::MAX
+                });
+                let p = (x.to_bits() as $wide).saturating_mul(m);
+                let s = c.shift as i32 - <$bits>::BITS as i32;
+                let term = if s >= 0 {
+                    p >> (s.min(<$wide>::BITS as i32 - 1) as u32)
+                } else {
+                    p.saturating_mul(1 << ((-s).min(<$bits>::BITS as i32) as u32))
+                };
+                a.saturating_add(term)
             }
         }
     };

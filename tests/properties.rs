@@ -12,8 +12,8 @@
 mod common;
 
 use common::{angle_deg, norm, unit};
-use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::{Config, Estimator, Form, Scalar, TimeStep};
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
+use inclino::{Config, Estimator, Form, GyroBias, Mode, Scalar, TimeStep};
 use proptest::prelude::*;
 use proptest::test_runner::Config as PtConfig;
 
@@ -82,6 +82,16 @@ impl Arb for I4F28 {
         any::<i32>().prop_map(I4F28::from_bits).boxed()
     }
 }
+impl Arb for I8F24 {
+    fn arb() -> BoxedStrategy<Self> {
+        any::<i32>().prop_map(I8F24::from_bits).boxed()
+    }
+}
+impl Arb for I6F10 {
+    fn arb() -> BoxedStrategy<Self> {
+        any::<i16>().prop_map(I6F10::from_bits).boxed()
+    }
+}
 impl Arb for I4F12 {
     fn arb() -> BoxedStrategy<Self> {
         any::<i16>().prop_map(I4F12::from_bits).boxed()
@@ -94,17 +104,21 @@ fn measuring() -> bool {
 
 /// Plausible inputs: a state tilted ≤ 75° from ±z, an accelerometer reading of
 /// 0.5..2 g in any direction, rates within ±6 rad/s (inside every format's
-/// range), dt from 1 ms to 20 ms, wGyro 0..1000, both forms, trapezoid or not.
+/// range), dt from 1 ms to 20 ms, wGyro 0..1000, both forms, trapezoid or not;
+/// the rotation mode with or without a time constant and the low-pass.
 #[derive(Clone, Debug)]
 struct Case {
     rest: [f64; 3],
     acc: [f64; 3],
     gyro: [f64; 3],
-    prev: [f64; 2],
+    prev: [f64; 3],
     dt: f64,
     w: f64,
     form: Form,
     trapezoid: bool,
+    mode: Mode,
+    time_constant: Option<f64>,
+    lpf: Option<f64>,
 }
 
 fn plausible() -> impl Strategy<Value = Case> {
@@ -112,11 +126,23 @@ fn plausible() -> impl Strategy<Value = Case> {
         (0.0..75f64.to_radians(), -3.2..3.2f64, any::<bool>()),
         (0.0..std::f64::consts::PI, -3.2..3.2f64, 0.5..2.0f64),
         prop::array::uniform3(-6.0..6.0f64),
-        prop::array::uniform2(-6.0..6.0f64),
+        prop::array::uniform3(-6.0..6.0f64),
         (0.001..0.02f64, 0.0..1000.0f64, any::<bool>(), any::<bool>()),
+        (
+            any::<bool>(),
+            prop::option::of(0.05..5.0f64),
+            prop::option::of(0.05..5.0f64),
+        ),
     )
         .prop_map(
-            |((t, az, down), (at, aaz, g), gyro, prev, (dt, w, b, trapezoid))| {
+            |(
+                (t, az, down),
+                (at, aaz, g),
+                gyro,
+                prev,
+                (dt, w, b, trapezoid),
+                (rot, time_constant, lpf),
+            )| {
                 let mut rest = unit(t, az);
                 if down {
                     rest[2] = -rest[2];
@@ -130,6 +156,9 @@ fn plausible() -> impl Strategy<Value = Case> {
                     w,
                     form: if b { Form::CotSec } else { Form::SinTan },
                     trapezoid,
+                    mode: if rot { Mode::Rotation } else { Mode::Article },
+                    time_constant,
+                    lpf,
                 }
             },
         )
@@ -141,7 +170,7 @@ fn in_type<T: Scalar>(c: &Case) -> Case {
     let r = |x: f64| T::from_f64(x).to_f64();
     // The state is normalized in T first (what T's estimator would hold).
     let mut est = Estimator::<T>::new(&Config::default()).unwrap();
-    est.set_state(c.rest.map(T::from_f64), [T::ZERO; 2]);
+    est.set_state(c.rest.map(T::from_f64), [T::ZERO; 3]);
     Case {
         rest: est.rest().map(T::to_f64),
         acc: c.acc.map(r),
@@ -153,8 +182,11 @@ fn in_type<T: Scalar>(c: &Case) -> Case {
 
 fn estimator<T: Scalar>(c: &Case) -> (Estimator<T>, TimeStep<T>) {
     let cfg = Config {
+        mode: c.mode,
         form: c.form,
         w_gyro: c.w,
+        time_constant_s: c.time_constant,
+        accel_lpf_s: c.lpf,
         trapezoid: c.trapezoid,
         ..Config::default()
     };
@@ -261,10 +293,17 @@ macro_rules! properties {
                     thr in 0.0..0.999f64,
                     form in any::<bool>(),
                     trapezoid in any::<bool>(),
+                    rot in any::<bool>(),
+                    extras in (prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..10.0f64), any::<bool>()),
                 ) {
+                    let (time_constant_s, accel_lpf_s, accel_gate_g, bias) = extras;
                     let cfg = Config {
+                        mode: if rot { Mode::Rotation } else { Mode::Article },
                         form: if form { Form::CotSec } else { Form::SinTan },
-                        w_gyro: w, trapezoid, rz_threshold: thr, ..Config::default()
+                        w_gyro: w, trapezoid, rz_threshold: thr,
+                        time_constant_s, accel_lpf_s, accel_gate_g,
+                        gyro_bias: bias.then(GyroBias::default),
+                        ..Config::default()
                     };
                     let mut est = Estimator::<$t>::new(&cfg).unwrap();
                     let dt = TimeStep::from_seconds(dt).unwrap();
@@ -299,3 +338,5 @@ properties!(f32_props, f32, F32);
 properties!(i16f16_props, I16F16, q_bounds(16));
 properties!(i4f28_props, I4F28, q_bounds(28));
 properties!(i4f12_props, I4F12, q_bounds(12));
+properties!(i8f24_props, I8F24, q_bounds(24));
+properties!(i6f10_props, I6F10, q_bounds(10));

@@ -1,0 +1,344 @@
+//! Tuning and checking the modes beyond the article on the five BROAD trials.
+//!
+//! `cargo run --release --example beyond [DIR]` (DIR defaults to ../shared/data/broad).
+//! Prints, per configuration, the inclination RMSE over the motion phases of each
+//! trial (degrees, f64), the leave-one-out check of the tuned settings, and the
+//! deviation of each Q format from its own f64 run. docs/BEYOND.md is its output.
+//!
+//! Data: BROAD (Laidig, Caruso, Cereatti, Seel, Data 6(7):72, 2021,
+//! doi:10.3390/data6070072), CC-BY-4.0.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
+use inclino::{Config, Estimator, GyroBias, Mode, Scalar, TimeStep};
+use std::path::{Path, PathBuf};
+
+const TRIALS: [&str; 5] = [
+    "01_undisturbed_slow_rotation_A.csv",
+    "08_undisturbed_fast_rotation_with_breaks_A.csv",
+    "24_disturbed_tapping_A.csv",
+    "15_undisturbed_fast_translation_A.csv",
+    "28_disturbed_stationary_magnet_A.csv",
+];
+const G: f64 = 9.80665;
+const RATE_HZ: f64 = 285.714;
+
+struct Row {
+    acc_g: [f64; 3],
+    gyr: [f64; 3],
+    up: Option<[f64; 3]>,
+    moving: bool,
+}
+
+fn load(path: &Path) -> Vec<Row> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let f = |k: usize| -> Option<f64> { c.get(k).and_then(|s| s.trim().parse().ok()) };
+        let num =
+            |k: usize| f(k).unwrap_or_else(|| panic!("{}:{}: column {k}", path.display(), i + 1));
+        let up = match (f(11), f(12), f(13)) {
+            (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+            _ => None,
+        };
+        rows.push(Row {
+            acc_g: [num(1) / G, num(2) / G, num(3) / G],
+            gyr: [num(4), num(5), num(6)],
+            up,
+            moving: num(14) != 0.0,
+        });
+    }
+    rows
+}
+
+fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let c = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    let d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    n.atan2(d).to_degrees()
+}
+
+/// The estimates of one run, as f64 unit vectors.
+fn run<T: Scalar>(rows: &[Row], cfg: &Config) -> Vec<[f64; 3]> {
+    let mut est = Estimator::<T>::new(cfg).unwrap();
+    let dt = TimeStep::<T>::from_seconds(1.0 / RATE_HZ).unwrap();
+    rows.iter()
+        .map(|r| {
+            let out = est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt);
+            out.rest.map(T::to_f64)
+        })
+        .collect()
+}
+
+/// Inclination RMSE over the moving rows with truth, degrees.
+fn rmse_moving(rows: &[Row], est: &[[f64; 3]]) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for (r, e) in rows.iter().zip(est) {
+        if let (true, Some(up)) = (r.moving, r.up) {
+            s += angle_deg(*e, up).powi(2);
+            n += 1;
+        }
+    }
+    (s / n.max(1) as f64).sqrt()
+}
+
+/// RMS and max of the angle between two runs, degrees.
+fn deviation(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {
+    let (mut s, mut m) = (0.0f64, 0.0f64);
+    for (x, y) in a.iter().zip(b) {
+        let d = angle_deg(*x, *y);
+        s += d * d;
+        m = m.max(d);
+    }
+    ((s / a.len().max(1) as f64).sqrt(), m)
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Setting {
+    tau: f64,
+    lpf: Option<f64>,
+    gate: Option<f64>,
+    bias: bool,
+    trapezoid: bool,
+}
+
+impl Setting {
+    fn config(&self) -> Config {
+        Config {
+            mode: Mode::Rotation,
+            time_constant_s: Some(self.tau),
+            accel_lpf_s: self.lpf,
+            accel_gate_g: self.gate,
+            gyro_bias: self.bias.then(GyroBias::default),
+            trapezoid: self.trapezoid,
+            ..Config::default()
+        }
+    }
+    fn label(&self) -> String {
+        let o = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v}"));
+        format!(
+            "tau={} lpf={} gate={} bias={} trap={}",
+            self.tau,
+            o(self.lpf),
+            o(self.gate),
+            if self.bias { "on" } else { "off" },
+            if self.trapezoid { "on" } else { "off" }
+        )
+    }
+}
+
+fn main() {
+    let dir = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/broad"))
+        });
+    if !dir.join(TRIALS[0]).exists() {
+        println!("skipped: the BROAD recordings are not at {}", dir.display());
+        return;
+    }
+    let data: Vec<Vec<Row>> = TRIALS.iter().map(|t| load(&dir.join(t))).collect();
+    let names: Vec<&str> = TRIALS.iter().map(|t| &t[..2]).collect();
+    println!("# Beyond the article: the rotation mode, gyro bias, gating, low-pass\n");
+    println!(
+        "Generated by `cargo run --release --example beyond > docs/BEYOND.md` on the five BROAD"
+    );
+    println!("trials in ../shared/data/broad (BROAD: Laidig, Caruso, Cereatti, Seel, Data 6(7):72, 2021,");
+    println!("doi:10.3390/data6070072, CC-BY-4.0). Metric: inclination error (angle between the estimated");
+    println!("and the true up direction) RMS over the rows with moving = 1, degrees. 285.714 Hz.");
+    println!("Trials: {}.\n", TRIALS.join(", "));
+
+    // Reference points in f64: the article at wGyro 10, the exact update alone.
+    println!("## Reference points (f64, inclination RMSE over motion, degrees)\n");
+    println!("| configuration | {} | mean |", names.join(" | "));
+    println!("|---|{}---|", "---|".repeat(5));
+    let article = Config::default();
+    let exact = Config {
+        mode: Mode::Rotation,
+        w_gyro: 1000.0,
+        ..Config::default()
+    };
+    for (label, cfg) in [
+        ("article, wGyro 10", article),
+        ("rotation, wGyro 1000, nothing else", exact),
+    ] {
+        let e: Vec<f64> = data
+            .iter()
+            .map(|rows| rmse_moving(rows, &run::<f64>(rows, &cfg)))
+            .collect();
+        print_row(label, &e);
+    }
+
+    // The grid, in f64, one thread per half.
+    let mut grid = Vec::new();
+    for tau in [1.0, 1.5, 2.0, 3.0, 5.0] {
+        for lpf in [None, Some(0.5), Some(0.75), Some(1.0), Some(1.5), Some(2.0)] {
+            for gate in [None, Some(0.5)] {
+                for bias in [false, true] {
+                    grid.push(Setting {
+                        tau,
+                        lpf,
+                        gate,
+                        bias,
+                        trapezoid: true,
+                    });
+                }
+            }
+        }
+    }
+    let results: Vec<(Setting, Vec<f64>)> = std::thread::scope(|s| {
+        let chunks: Vec<_> = grid.chunks(grid.len().div_ceil(2)).collect();
+        let handles: Vec<_> = chunks
+            .into_iter()
+            .map(|chunk| {
+                let data = &data;
+                s.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|st| {
+                            let cfg = st.config();
+                            let e = data
+                                .iter()
+                                .map(|rows| rmse_moving(rows, &run::<f64>(rows, &cfg)))
+                                .collect();
+                            (*st, e)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    let mean = |e: &[f64]| e.iter().sum::<f64>() / e.len() as f64;
+
+    println!("\n## Which part buys what (f64; each row adds one part to the row above, best of the grid)\n");
+    println!("| configuration | {} | mean |", names.join(" | "));
+    println!("|---|{}---|", "---|".repeat(5));
+    let best_where = |pred: &dyn Fn(&Setting) -> bool| {
+        results
+            .iter()
+            .filter(|(s, _)| pred(s))
+            .min_by(|a, b| mean(&a.1).total_cmp(&mean(&b.1)))
+            .unwrap()
+    };
+    let steps: [(&str, &dyn Fn(&Setting) -> bool); 4] = [
+        ("rotation + time constant", &|s| {
+            s.lpf.is_none() && s.gate.is_none() && !s.bias
+        }),
+        ("+ gyro bias", &|s| {
+            s.lpf.is_none() && s.gate.is_none() && s.bias
+        }),
+        ("+ acceleration gate", &|s| s.lpf.is_none() && s.bias),
+        ("+ low-pass in the gyro frame", &|s| s.bias),
+    ];
+    for (label, pred) in steps {
+        let (s, e) = best_where(pred);
+        print_row(&format!("{label} ({})", s.label()), e);
+    }
+
+    // Leave one out: tune on four trials, check on the fifth.
+    println!("\n## Leave one out (tuned on the other four, f64)\n");
+    println!("| held out | settings tuned on the other four | RMSE on the held-out trial | its best possible |");
+    println!("|---|---|---|---|");
+    let mut held = Vec::new();
+    for k in 0..5 {
+        let others = |e: &[f64]| {
+            e.iter()
+                .enumerate()
+                .filter(|(i, _)| *i != k)
+                .map(|(_, v)| v)
+                .sum::<f64>()
+        };
+        let (s, e) = results
+            .iter()
+            .min_by(|a, b| others(&a.1).total_cmp(&others(&b.1)))
+            .unwrap();
+        let best = results
+            .iter()
+            .map(|(_, e)| e[k])
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "| {} | {} | {:.3} | {:.3} |",
+            names[k],
+            s.label(),
+            e[k],
+            best
+        );
+        held.push(e[k]);
+    }
+    println!("\nmean over the held-out trials: {:.3} deg", mean(&held));
+
+    let (best, _) = results
+        .iter()
+        .min_by(|a, b| mean(&a.1).total_cmp(&mean(&b.1)))
+        .unwrap();
+    println!("\nBest on all five in the grid: {}.", best.label());
+    println!("\n## `Config::rotation()`, every precision\n");
+    println!(
+        "The preset (tau=1 lpf=1.5 gate=- bias=on trap=on). Deviation: the angle between this"
+    );
+    println!("precision's estimate and the f64 run of the same configuration, over every row.\n");
+    println!(
+        "| precision | {} | mean | dev. vs own f64 RMS (max), deg |",
+        names.join(" | ")
+    );
+    println!("|---|{}---|---|", "---|".repeat(5));
+    let cfg = Config::rotation();
+    let f64_runs: Vec<_> = data.iter().map(|rows| run::<f64>(rows, &cfg)).collect();
+    let e: Vec<f64> = data
+        .iter()
+        .zip(&f64_runs)
+        .map(|(rows, est)| rmse_moving(rows, est))
+        .collect();
+    print_row("f64", &e);
+    precision_row::<f32>("f32", &data, &cfg, &f64_runs);
+    precision_row::<I4F28>("I4F28", &data, &cfg, &f64_runs);
+    precision_row::<I16F16>("I16F16", &data, &cfg, &f64_runs);
+    precision_row::<I8F24>("I8F24", &data, &cfg, &f64_runs);
+    precision_row::<I4F12>("I4F12", &data, &cfg, &f64_runs);
+    precision_row::<I6F10>("I6F10", &data, &cfg, &f64_runs);
+}
+
+fn print_row(label: &str, e: &[f64]) {
+    let cells: Vec<String> = e.iter().map(|v| format!("{v:.3}")).collect();
+    println!(
+        "| {label} | {} | {:.3} |",
+        cells.join(" | "),
+        e.iter().sum::<f64>() / e.len() as f64
+    );
+}
+
+fn precision_row<T: Scalar>(
+    label: &str,
+    data: &[Vec<Row>],
+    cfg: &Config,
+    f64_runs: &[Vec<[f64; 3]>],
+) {
+    let mut e = Vec::new();
+    let (mut dev_sq, mut dev_n, mut dev_max) = (0.0, 0usize, 0.0f64);
+    for (rows, reference) in data.iter().zip(f64_runs) {
+        let est = run::<T>(rows, cfg);
+        e.push(rmse_moving(rows, &est));
+        let (rms, max) = deviation(&est, reference);
+        dev_sq += rms * rms * est.len() as f64;
+        dev_n += est.len();
+        dev_max = dev_max.max(max);
+    }
+    let cells: Vec<String> = e.iter().map(|v| format!("{v:.3}")).collect();
+    println!(
+        "| {label} | {} | {:.3} | {:.5} ({:.4}) |",
+        cells.join(" | "),
+        e.iter().sum::<f64>() / e.len() as f64,
+        (dev_sq / dev_n as f64).sqrt(),
+        dev_max
+    );
+}

@@ -1,0 +1,315 @@
+//! The modes beyond the article: the rotation update, gyro bias, acceleration
+//! gating, the accelerometer low-pass and the weight as a time constant.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::{angle_deg, norm};
+use fixed::types::{I16F16, I4F12, I4F28};
+use inclino::{Config, ConfigError, Estimator, GyroBias, Mode, Scalar, TimeStep};
+
+fn rot() -> Config {
+    Config {
+        mode: Mode::Rotation,
+        w_gyro: 1e9,
+        ..Config::default()
+    }
+}
+
+/// Up seen from a sensor turning at `w` (rad/s, constant) for `t` seconds,
+/// starting level: Rodrigues' formula for the rotation by −w·t.
+fn up_after(w: [f64; 3], t: f64) -> [f64; 3] {
+    let th = norm(w) * t;
+    if th == 0.0 {
+        return [0.0, 0.0, 1.0];
+    }
+    let k = w.map(|c| c / norm(w));
+    let v = [0.0, 0.0, 1.0];
+    // rotate v by -th about k
+    let (s, c) = (-th).sin_cos();
+    let kxv = [
+        k[1] * v[2] - k[2] * v[1],
+        k[2] * v[0] - k[0] * v[2],
+        k[0] * v[1] - k[1] * v[0],
+    ];
+    let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+    [0, 1, 2].map(|i| v[i] * c + kxv[i] * s + k[i] * kv * (1.0 - c))
+}
+
+fn tracks_3_axis_turn<T: Scalar>(tol_deg: f64) {
+    let w = [0.7, -0.4, 1.1]; // rad/s, with yaw
+    let mut est = Estimator::<T>::new(&rot()).unwrap();
+    let dt = TimeStep::from_seconds(0.005).unwrap();
+    est.update([0.0, 0.0, 1.0].map(T::from_f64), [T::ZERO; 3], &dt);
+    let mut worst: f64 = 0.0;
+    for n in 1..=400 {
+        let out = est.update([0.0, 0.0, 1.0].map(T::from_f64), w.map(T::from_f64), &dt);
+        worst = worst.max(angle_deg(
+            out.rest.map(T::to_f64),
+            up_after(w, 0.005 * n as f64),
+        ));
+    }
+    eprintln!("{}: {worst} deg", core::any::type_name::<T>());
+    assert!(
+        worst < tol_deg,
+        "{}: {worst} deg",
+        core::any::type_name::<T>()
+    );
+}
+
+#[test]
+fn rotation_mode_follows_a_turn_about_all_three_axes() {
+    // 2 s of a 1.4 rad/s turn, gyro alone (the accelerometer is held level and
+    // given no weight); the second-order update's error over 400 steps.
+    tracks_3_axis_turn::<f64>(0.01);
+    tracks_3_axis_turn::<f32>(0.01);
+    tracks_3_axis_turn::<I4F28>(0.01);
+    tracks_3_axis_turn::<I16F16>(0.02);
+    tracks_3_axis_turn::<I4F12>(0.5);
+}
+
+#[test]
+fn yaw_alone_does_not_tilt() {
+    // A sensor tilted by 0.3 rad spins about its own z at 3 rad/s: "up" turns
+    // about z in the sensor frame, keeping its angle to z.
+    for cfg in [rot(), Config::rotation()] {
+        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let dt = TimeStep::from_seconds(0.004).unwrap();
+        let mut worst: f64 = 0.0;
+        for n in 0..1000 {
+            let phi = -3.0 * 0.004 * n as f64;
+            let up = [
+                0.3f64.sin() * phi.cos(),
+                0.3f64.sin() * phi.sin(),
+                0.3f64.cos(),
+            ];
+            let out = est.update(
+                up.map(I16F16::from_f64),
+                [0.0, 0.0, 3.0].map(I16F16::from_f64),
+                &dt,
+            );
+            worst = worst.max(angle_deg(out.rest.map(I16F16::to_f64), up));
+        }
+        assert!(worst < 0.05, "{cfg:?}: {worst} deg");
+    }
+}
+
+#[test]
+fn start_up_calibration_finds_a_constant_bias() {
+    let bias = [0.01, -0.02, 0.005]; // rad/s
+    let cfg = Config {
+        gyro_bias: Some(GyroBias {
+            online_tau_s: None,
+            ..GyroBias::default()
+        }),
+        ..Config::rotation()
+    };
+    for dt_s in [0.01, 0.001] {
+        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let dt = TimeStep::from_seconds(dt_s).unwrap();
+        let n = (3.0 / dt_s) as usize; // 3 s still; calibration is 1 s with tau 0.25 s
+        for _ in 0..n {
+            est.update(
+                [0.0, 0.0, 1.0].map(I16F16::from_f64),
+                bias.map(I16F16::from_f64),
+                &dt,
+            );
+        }
+        let b = est.gyro_bias().map(I16F16::to_f64);
+        for k in 0..3 {
+            // After 4 time constants: within 2 % of the offset (e^-4), plus an LSB.
+            assert!(
+                (b[k] - bias[k]).abs() < 0.02 * bias[k].abs() + 3e-5,
+                "{dt_s}: {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn online_bias_follows_a_drift_only_at_rest() {
+    let mut est = Estimator::<f64>::new(&Config::rotation()).unwrap();
+    let dt = TimeStep::from_seconds(0.01).unwrap();
+    for _ in 0..200 {
+        est.update([0.0, 0.0, 1.0], [0.0; 3], &dt);
+    }
+    // Moving (1 rad/s about x, accelerometer far from 1 g): the bias must not learn it.
+    for _ in 0..300 {
+        est.update([0.0, 0.0, 1.5], [1.0, 0.0, 0.0], &dt);
+    }
+    assert!(est.gyro_bias()[0].abs() < 1e-9, "{:?}", est.gyro_bias());
+    // At rest with a new offset of 0.02 rad/s: learnt with tau 20 s after 0.5 s at rest.
+    for _ in 0..6000 {
+        est.update([0.0, 0.0, 1.0], [0.02, 0.0, 0.0], &dt);
+    }
+    let b = est.gyro_bias()[0];
+    let want = 0.02 * (1.0 - (-(60.0 - 0.5) / 20.0f64).exp());
+    assert!((b - want).abs() < 0.002, "{b} vs {want}");
+}
+
+#[test]
+fn acceleration_gate_ignores_samples_far_from_1_g() {
+    let cfg = Config {
+        accel_gate_g: Some(0.3),
+        w_gyro: 0.0,
+        ..Config::default()
+    };
+    let mut est = Estimator::<I4F12>::new(&cfg).unwrap();
+    let dt = TimeStep::from_seconds(0.01).unwrap();
+    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    // A 2 g tap sideways: gated, so even with wGyro = 0 the state holds.
+    let out = est.update([2.0, 0.0, 0.5].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    assert!(out.accel_gated && !out.accel_rejected);
+    assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 0.0, 1.0]);
+    // 1.2 g passes the gate: with wGyro = 0 the state jumps to it.
+    let out = est.update([0.0, 1.2, 0.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    assert!(!out.accel_gated);
+    assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 1.0, 0.0]);
+}
+
+/// The time constant gives the same response at 100 Hz and at 1 kHz: after a
+/// sudden 30-degree change of the accelerometer, the estimate covers 1 − e^-1
+/// of it in about τ.
+#[test]
+fn time_constant_holds_across_sample_rates() {
+    let tau = 0.5;
+    let target = [30f64.to_radians().sin(), 0.0, 30f64.to_radians().cos()];
+    let mut reached = Vec::new();
+    for mode in [Mode::Article, Mode::Rotation] {
+        for hz in [100.0, 1000.0] {
+            let cfg = Config {
+                mode,
+                time_constant_s: Some(tau),
+                ..Config::default()
+            };
+            let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+            let dt = TimeStep::from_seconds(1.0 / hz).unwrap();
+            est.update(
+                [0.0, 0.0, 1.0].map(I16F16::from_f64),
+                [I16F16::ZERO; 3],
+                &dt,
+            );
+            let steps = (tau * hz) as usize;
+            for _ in 0..steps {
+                est.update(target.map(I16F16::from_f64), [I16F16::ZERO; 3], &dt);
+            }
+            let moved = angle_deg([0.0, 0.0, 1.0], est.rest().map(I16F16::to_f64));
+            reached.push(moved / 30.0);
+        }
+    }
+    for r in &reached {
+        // 1 - e^-1 = 0.632 for a first-order lag; the chord-wise average is close to it.
+        assert!((r - 0.632).abs() < 0.03, "{reached:?}");
+    }
+}
+
+#[test]
+fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
+    // Level sensor shaken sideways at 2 Hz with 0.5 g: the raw accelerometer
+    // swings by ±27 degrees, the low-passed vote by much less.
+    let dt_s = 1.0 / 285.714;
+    let run = |lpf: Option<f64>| {
+        let cfg = Config {
+            accel_lpf_s: lpf,
+            time_constant_s: Some(0.2),
+            ..Config::rotation()
+        };
+        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let dt = TimeStep::from_seconds(dt_s).unwrap();
+        let mut worst: f64 = 0.0;
+        for n in 0..2000 {
+            let a = 0.5 * (2.0 * std::f64::consts::PI * 2.0 * n as f64 * dt_s).sin();
+            let out = est.update([a, 0.0, 1.0].map(I16F16::from_f64), [I16F16::ZERO; 3], &dt);
+            if n > 600 {
+                worst = worst.max(angle_deg(out.rest.map(I16F16::to_f64), [0.0, 0.0, 1.0]));
+            }
+        }
+        worst
+    };
+    let raw = run(None);
+    let filtered = run(Some(1.0));
+    assert!(
+        filtered < raw / 4.0,
+        "raw {raw} deg, filtered {filtered} deg"
+    );
+}
+
+#[test]
+fn bad_settings_of_the_new_modes_are_rejected() {
+    let e = |cfg: Config| Estimator::<f32>::new(&cfg).err();
+    let r = Config::rotation();
+    assert_eq!(
+        e(Config {
+            time_constant_s: Some(0.0),
+            ..r
+        }),
+        Some(ConfigError::TimeConstant)
+    );
+    assert_eq!(
+        e(Config {
+            time_constant_s: Some(f64::NAN),
+            ..r
+        }),
+        Some(ConfigError::TimeConstant)
+    );
+    assert_eq!(
+        e(Config {
+            accel_lpf_s: Some(-1.0),
+            ..r
+        }),
+        Some(ConfigError::TimeConstant)
+    );
+    assert_eq!(
+        e(Config {
+            accel_gate_g: Some(0.0),
+            ..r
+        }),
+        Some(ConfigError::AccelGate)
+    );
+    let b = GyroBias::default();
+    for bad in [
+        GyroBias {
+            startup_s: -1.0,
+            ..b
+        },
+        GyroBias {
+            online_tau_s: Some(0.0),
+            ..b
+        },
+        GyroBias {
+            still_rate_rad_s: 0.0,
+            ..b
+        },
+        GyroBias {
+            still_accel_g: f64::INFINITY,
+            ..b
+        },
+        GyroBias {
+            still_time_s: f64::NAN,
+            ..b
+        },
+    ] {
+        assert_eq!(
+            e(Config {
+                gyro_bias: Some(bad),
+                ..r
+            }),
+            Some(ConfigError::GyroBias),
+            "{bad:?}"
+        );
+    }
+}
+
+#[test]
+fn rotation_mode_free_fall_and_bad_gyro() {
+    let mut est = Estimator::<I4F12>::new(&Config::rotation()).unwrap();
+    let dt = TimeStep::from_seconds(0.01).unwrap();
+    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    // Free fall: gyro step only.
+    for _ in 0..50 {
+        let out = est.update([I4F12::ZERO; 3], [1.0, 0.0, 0.0].map(I4F12::from_f64), &dt);
+        assert!(out.accel_rejected && (norm(out.rest.map(I4F12::to_f64)) - 1.0).abs() < 1e-3);
+    }
+    let r = est.rest().map(I4F12::to_f64);
+    assert!((r[1].atan2(r[2]) - 0.5).abs() < 0.01, "{r:?}");
+}
