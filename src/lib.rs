@@ -8,7 +8,10 @@
 //!
 //! * [`scalar`]: the numeric types ([`Scalar`]).
 //! * [`units`]: raw ADC or digital counts to g and rad/s (Eq. 2, Eq. 3).
-//! * [`estimator`]: the filter ([`Estimator`]), its settings and its output.
+//! * [`estimator`]: the filter ([`Estimator`]), its settings and its output: the
+//!   article's method ([`Mode::Article`], form A or B) and, beyond the article, a
+//!   trig-free rotation update ([`Mode::Rotation`], [`Config::rotation`]) with gyro
+//!   bias estimation, acceleration gating and an accelerometer low-pass.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
 //!
 //! Units: accelerations in g, angular rates in rad/s, time in s, angles in rad.

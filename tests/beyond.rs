@@ -313,3 +313,43 @@ fn rotation_mode_free_fall_and_bad_gyro() {
     let r = est.rest().map(I4F12::to_f64);
     assert!((r[1].atan2(r[2]) - 0.5).abs() < 0.01, "{r:?}");
 }
+
+#[test]
+fn rotation_mode_cross_product_cannot_saturate_in_a_8_format() {
+    // Found by the property tests: |R × ω| reached 8.03 with every rate inside
+    // I4F28's ±8 and saturated, turning the estimate by 1.6e-3 degrees too
+    // little in one step. The turn is now formed from R × ω/2.
+    use fixed::types::I4F28;
+    let cfg = Config {
+        mode: Mode::Rotation,
+        w_gyro: 0.0,
+        time_constant_s: Some(0.05),
+        ..Config::default()
+    };
+    let rest = [-0.06752827892205769, 0.6320598332784592, 0.7719716955315339];
+    let gyro = [0.0, 5.708482339877795, -5.7290308551033196];
+    let step = |est: &mut Estimator<_>| {
+        let dt = TimeStep::from_seconds(0.001).unwrap();
+        est.update(
+            [0.0, 0.0, 0.5].map(I4F28::from_f64),
+            gyro.map(I4F28::from_f64),
+            &dt,
+        )
+        .rest
+        .map(I4F28::to_f64)
+    };
+    let mut q = Estimator::<I4F28>::new(&cfg).unwrap();
+    q.set_state(rest.map(I4F28::from_f64), [I4F28::ZERO; 3]);
+    let mut f = Estimator::<f64>::new(&cfg).unwrap();
+    f.set_state(rest.map(I4F28::from_f64).map(I4F28::to_f64), [0.0; 3]);
+    let dt = TimeStep::from_seconds(0.001).unwrap();
+    let want = f
+        .update(
+            [0.0, 0.0, 0.5],
+            gyro.map(I4F28::from_f64).map(I4F28::to_f64),
+            &dt,
+        )
+        .rest;
+    let got = step(&mut q);
+    assert!(angle_deg(got, want) < 1e-5, "{got:?} vs {want:?}");
+}

@@ -15,7 +15,18 @@ use common::{angle_deg, norm, unit};
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::{Config, Estimator, Form, GyroBias, Mode, Scalar, TimeStep};
 use proptest::prelude::*;
-use proptest::test_runner::Config as PtConfig;
+use proptest::test_runner::{Config as PtConfig, FileFailurePersistence};
+
+/// Failing cases are saved to (and replayed from) proptest-regressions/, committed.
+fn pt_config(cases: u32) -> PtConfig {
+    PtConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "proptest-regressions/properties.txt",
+        ))),
+        ..PtConfig::default()
+    }
+}
 
 /// The bounds each property asserts, per type.
 #[derive(Debug)]
@@ -266,7 +277,7 @@ macro_rules! properties {
             const B: Bounds = $bounds;
 
             proptest! {
-                #![proptest_config(PtConfig { cases: 2000, ..PtConfig::default() })]
+                #![proptest_config(pt_config(2000))]
 
                 #[test]
                 fn a_form_a_equals_form_b(c in plausible()) {
@@ -320,7 +331,7 @@ macro_rules! properties {
             }
 
             proptest! {
-                #![proptest_config(PtConfig { cases: 64, ..PtConfig::default() })]
+                #![proptest_config(pt_config(64))]
 
                 #[test]
                 fn b_rest_stays_unit_over_long_sequences(c in plausible(), seq in sequence()) {

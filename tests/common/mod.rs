@@ -83,3 +83,44 @@ pub fn unit(tilt: f64, azimuth: f64) -> [f64; 3] {
         tilt.cos(),
     ]
 }
+
+/// One row of a BROAD CSV: accelerometer in g, gyro in rad/s, truth "up", moving.
+pub struct Row {
+    pub acc_g: [f64; 3],
+    pub gyr: [f64; 3],
+    pub up: Option<[f64; 3]>,
+    pub moving: bool,
+}
+
+/// Reads a BROAD CSV (columns and units: ../shared/data/README.md).
+pub fn load_broad(path: &std::path::Path) -> Vec<Row> {
+    const G: f64 = 9.80665;
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let c: Vec<Option<f64>> = line.split(',').map(|s| s.trim().parse().ok()).collect();
+            let n = |k: usize| c[k].unwrap();
+            let up = match (c[11], c[12], c[13]) {
+                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                _ => None,
+            };
+            Row {
+                acc_g: [n(1) / G, n(2) / G, n(3) / G],
+                gyr: [n(4), n(5), n(6)],
+                up,
+                moving: n(14) != 0.0,
+            }
+        })
+        .collect()
+}
+
+/// The BROAD trials in ../shared/data/broad, or `None` (and a note) when absent.
+pub fn shared_broad(names: &[&str]) -> Option<Vec<Vec<Row>>> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/broad");
+    if !dir.join(names[0]).exists() {
+        println!("skipped: ../shared/data/broad is not here (a user's clone): only the bundled excerpt is checked");
+        return None;
+    }
+    Some(names.iter().map(|n| load_broad(&dir.join(n))).collect())
+}

@@ -1,0 +1,121 @@
+//! Whole recordings: the rotation preset against its own f64 run in every Q
+//! format, and the accuracy docs/BEYOND.md publishes. Runs on the bundled BROAD
+//! excerpt always, and on the five trials in ../shared/data/broad when present.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::{angle_deg, load_broad, shared_broad, Row};
+use fixed::types::{I16F16, I6F10, I8F24};
+use inclino::{Config, Estimator, Scalar, TimeStep};
+
+const TRIALS: [&str; 5] = [
+    "01_undisturbed_slow_rotation_A.csv",
+    "08_undisturbed_fast_rotation_with_breaks_A.csv",
+    "24_disturbed_tapping_A.csv",
+    "15_undisturbed_fast_translation_A.csv",
+    "28_disturbed_stationary_magnet_A.csv",
+];
+/// docs/BEYOND.md: `Config::rotation()` in f64, RMSE over motion per trial, degrees.
+const PUBLISHED_F64: [f64; 5] = [0.557, 1.876, 0.841, 0.790, 1.438];
+/// docs/BEYOND.md: deviation from the own f64 run over all five trials, RMS degrees
+/// (published 0.0037, 0.00000, 0.1810; asserted rounded up at the next digit).
+const DEV_I16F16: f64 = 0.004;
+const DEV_I8F24: f64 = 0.0001;
+const DEV_I6F10: f64 = 0.19;
+
+fn run<T: Scalar>(rows: &[Row], cfg: &Config) -> Vec<[f64; 3]> {
+    let mut est = Estimator::<T>::new(cfg).unwrap();
+    let dt = TimeStep::<T>::from_seconds(1.0 / 285.714).unwrap();
+    rows.iter()
+        .map(|r| {
+            est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt)
+                .rest
+                .map(T::to_f64)
+        })
+        .collect()
+}
+
+fn rmse_moving(rows: &[Row], est: &[[f64; 3]]) -> f64 {
+    let e: Vec<f64> = rows
+        .iter()
+        .zip(est)
+        .filter_map(|(r, e)| {
+            r.up.filter(|_| r.moving)
+                .map(|up| angle_deg(*e, up).powi(2))
+        })
+        .collect();
+    (e.iter().sum::<f64>() / e.len() as f64).sqrt()
+}
+
+/// RMS over all rows of the angle between two runs, degrees (sum of squares, count).
+fn dev(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, usize) {
+    (
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| angle_deg(*x, *y).powi(2))
+            .sum(),
+        a.len(),
+    )
+}
+
+fn deviations(recordings: &[Vec<Row>]) -> [f64; 3] {
+    let cfg = Config::rotation();
+    let mut acc = [(0.0, 0usize); 3];
+    for rows in recordings {
+        let reference = run::<f64>(rows, &cfg);
+        for (k, d) in [
+            dev(&run::<I16F16>(rows, &cfg), &reference),
+            dev(&run::<I8F24>(rows, &cfg), &reference),
+            dev(&run::<I6F10>(rows, &cfg), &reference),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            acc[k].0 += d.0;
+            acc[k].1 += d.1;
+        }
+    }
+    acc.map(|(s, n)| (s / n as f64).sqrt())
+}
+
+#[test]
+fn bundled_excerpt_rotation_mode_tracks_its_f64_run() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("inclino-study/data/broad_08_excerpt.csv");
+    let rows = load_broad(&path);
+    assert!(rows.len() > 1000);
+    let [i16f16, i8f24, i6f10] = deviations(std::slice::from_ref(&rows));
+    println!("excerpt: deviation from f64, RMS deg: I16F16 {i16f16:.5}, I8F24 {i8f24:.6}, I6F10 {i6f10:.4}");
+    assert!(i16f16 <= DEV_I16F16 && i8f24 <= DEV_I8F24 && i6f10 <= DEV_I6F10);
+    // The rotation preset beats the article's method on this stretch of fast rotations.
+    let article = rmse_moving(&rows, &run::<f64>(&rows, &Config::default()));
+    let rotation = rmse_moving(&rows, &run::<f64>(&rows, &Config::rotation()));
+    println!("excerpt: RMSE over motion, deg: article {article:.3}, rotation {rotation:.3}");
+    assert!(rotation < article / 3.0);
+}
+
+#[test]
+fn broad_trials_match_the_published_accuracy() {
+    let Some(recordings) = shared_broad(&TRIALS) else {
+        return;
+    };
+    for (k, rows) in recordings.iter().enumerate() {
+        let e = rmse_moving(rows, &run::<f64>(rows, &Config::rotation()));
+        println!(
+            "{}: rotation preset RMSE over motion {e:.3} deg",
+            &TRIALS[k][..2]
+        );
+        assert!(
+            (e - PUBLISHED_F64[k]).abs() <= 0.0005,
+            "{}: {e} vs published {}",
+            TRIALS[k],
+            PUBLISHED_F64[k]
+        );
+    }
+    let [i16f16, i8f24, i6f10] = deviations(&recordings);
+    println!("five trials: deviation from f64, RMS deg: I16F16 {i16f16:.5}, I8F24 {i8f24:.6}, I6F10 {i6f10:.4}");
+    assert!(i16f16 <= DEV_I16F16, "I16F16 {i16f16}");
+    assert!(i8f24 <= DEV_I8F24, "I8F24 {i8f24}");
+    assert!(i6f10 <= DEV_I6F10, "I6F10 {i6f10}");
+}
