@@ -103,7 +103,7 @@ fn library_f64_equals_the_article_evaluated_literally() {
                 let acc = unit(0.1 + 2.9 * j as f64 / 40.0, 1.0 + i as f64);
                 let rates = [(i as f64 - 20.0) * 0.7, (j as f64 - 17.0) * 0.9];
                 let mut est = Estimator::<f64>::new(&cfg).unwrap();
-                assert!(est.set_state(rest, [0.0; 2]));
+                assert!(est.set_state(rest, [0.0; 3]));
                 let dts = TimeStep::from_seconds(dt).unwrap();
                 let lib_g = est.rgyro(rates, &dts);
                 let lit_g = literal_rgyro(rest, rates, dt, cfg.rz_threshold, form);
@@ -141,14 +141,14 @@ fn fallback_when_rz_is_near_zero_or_an_angle_reaches_90_degrees() {
     let mut est = Estimator::<f64>::new(&cfg).unwrap();
     // Rz = 0.03 < 0.05: fallback, Rgyro = Rest(n-1).
     let v = [0.0, (1.0f64 - 0.03 * 0.03).sqrt(), 0.03];
-    assert!(est.set_state(v, [0.0; 2]));
+    assert!(est.set_state(v, [0.0; 3]));
     assert!(est.rgyro([0.0, 0.0], &dt).is_none());
     let out = est.update(v, [0.0; 3], &dt);
     assert!(out.fallback);
     // Rz comfortable, but the integrated Ayz crosses 90 degrees within the step.
     let a: f64 = 1.5;
     let v = [0.0, a.sin(), a.cos()];
-    assert!(est.set_state(v, [0.0; 2]));
+    assert!(est.set_state(v, [0.0; 3]));
     assert!(est.rgyro([0.0, 0.0], &dt).is_some());
     assert!(est.rgyro([0.0, 7.0], &dt).is_none()); // 1.5 + 0.07 rad
     let out = est.update(v, [7.0, 0.0, 0.0], &dt);
@@ -297,7 +297,7 @@ fn time_step_keeps_precision_in_16_bit_formats() {
 fn inclination_and_projection_angles() {
     let mut est = Estimator::<I16F16>::new(&Config::default()).unwrap();
     let s = 0.5f64.sqrt();
-    assert!(est.set_state(to::<I16F16>([s, 0.0, s]), [I16F16::ZERO; 2]));
+    assert!(est.set_state(to::<I16F16>([s, 0.0, s]), [I16F16::ZERO; 3]));
     let inc = back(est.inclination());
     let want = [45f64.to_radians(), 90f64.to_radians(), 45f64.to_radians()];
     for k in 0..3 {
