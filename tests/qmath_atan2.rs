@@ -3,7 +3,7 @@
 //! Coverage (every call also runs with overflow checks on, so an overflow fails the test):
 //! - I4F12 (`atan2_i16`, frac 12): every `y` (all 65 536) for each `x` in: all |x| <= 512,
 //!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
-//!   MIN, MAX): 2 102 `x` values, 138 million pairs. The full 2^32 sweep is
+//!   MIN, MAX): 2 138 `x` values, 140 million pairs. The full 2^32 sweep is
 //!   `atan2_i16_all_pairs` (ignored: about 2 minutes on 2 cores).
 //!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
 //! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
@@ -11,6 +11,8 @@
 //!   magnitude, the exact axes and diagonals at every edge magnitude, all pairs with
 //!   |x|, |y| <= 48 (near the origin), the +-pi cut (x < 0, |y| <= 8), the edge-value grid
 //!   (MIN, MAX, powers of two) squared. Every other `frac` in 16..=29 runs a lighter version.
+// Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 #[path = "qmath_common.rs"]
 mod common;

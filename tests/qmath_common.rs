@@ -1,5 +1,6 @@
 //! Shared helpers for the `qmath` tests (included by `tests/qmath_*.rs` with `#[path]`;
 //! compiled on its own it holds no test).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 #![allow(dead_code)]
 
 use inclino::qmath::bounds::ErrorBound;
@@ -308,4 +309,87 @@ pub fn atan2_x_set_i16(stride: usize) -> Vec<i16> {
     xs.sort_unstable();
     xs.dedup();
     xs.into_iter().step_by(stride).collect()
+}
+
+// ----------------------------------------------------------------------------------------
+// Published comparison figures and the README table (checked by qmath_cordic / qmath_docs).
+// ----------------------------------------------------------------------------------------
+
+/// cordic 0.1.5 on the light grids of `tests/qmath_cordic.rs`: (kernel, format, max LSB,
+/// RMS LSB, panicking inputs, inputs). Errors over the inputs on which it returned.
+/// `qmath_cordic` asserts that the measurement prints exactly these (to 0.01 LSB).
+pub const CORDIC: &[(&str, &str, f64, f64, u64, u64)] = &[
+    ("atan2", "I16F16", 12.71, 2.99, 18_335, 266_067),
+    ("atan2", "I4F28", 12.93, 2.93, 70_366, 266_062),
+    ("atan2", "I3F29", 11.78, 2.83, 90_214, 266_073),
+    ("atan2", "I4F12", 9.67, 2.67, 3_482_070, 6_684_672),
+    ("sin_cos", "I16F16", 17.97, 3.08, 0, 214_240),
+    ("sin_cos", "I4F28", 24.36, 4.49, 0, 210_442),
+    ("sin_cos", "I3F29", 22.23, 4.08, 0, 210_372),
+    ("sin_cos", "I4F12", 13.57, 2.82, 0, 65_536),
+    ("sqrt", "I16F16", 80.97, 9.48, 16_072, 128_278),
+    ("sqrt", "I4F28", 5206.53, 607.46, 16_103, 128_249),
+    ("sqrt", "I3F29", 9596.53, 1222.50, 24_509, 128_261),
+    ("sqrt", "I4F12", 19.50, 0.62, 16_384, 32_768),
+];
+
+/// Rounds up to 0.01 (the published figures are measured values rounded up).
+pub fn up2(v: f64) -> f64 {
+    (v * 100.0 - 1e-9).ceil() / 100.0
+}
+
+pub fn cordic_figure(kernel: &str, format: &str) -> Option<(f64, f64, u64, u64)> {
+    CORDIC
+        .iter()
+        .find(|r| r.0 == kernel && r.1 == format)
+        .map(|r| (r.2, r.3, r.4, r.5))
+}
+
+/// The README accuracy table, generated from `inclino::qmath::bounds` and `CORDIC`.
+pub fn readme_table() -> String {
+    use inclino::qmath::bounds as b;
+    let rows: &[(&str, &str, u32, ErrorBound, &str)] = &[
+        ("atan2", "I16F16", 16, b::ATAN2_I16F16, "rad"),
+        ("atan2", "I4F28", 28, b::ATAN2_I4F28, "rad"),
+        ("atan2", "I3F29", 29, b::ATAN2_I3F29, "rad"),
+        ("atan2", "I4F12", 12, b::ATAN2_I4F12, "rad"),
+        ("sin_cos", "I16F16", 16, b::SIN_COS_I16F16, ""),
+        ("sin_cos", "I4F28", 28, b::SIN_COS_I4F28, ""),
+        ("sin_cos", "I3F29", 29, b::SIN_COS_I3F29, ""),
+        ("sin_cos", "I4F12", 12, b::SIN_COS_I4F12, ""),
+        ("sqrt", "I16F16", 16, b::SQRT_I32, ""),
+        ("sqrt", "I4F28", 28, b::SQRT_I32, ""),
+        ("sqrt", "I3F29", 29, b::SQRT_I32, ""),
+        ("sqrt", "I4F12", 12, b::SQRT_I16, ""),
+        ("rsqrt, x in [0.25, 2]", "I16F16", 16, b::RSQRT_I16F16, ""),
+        ("rsqrt, x in [0.25, 2]", "I4F28", 28, b::RSQRT_I4F28, ""),
+        ("rsqrt, x in [0.25, 2]", "I3F29", 29, b::RSQRT_I3F29, ""),
+        ("rsqrt, x in [0.25, 2]", "I4F12", 12, b::RSQRT_I4F12, ""),
+    ];
+    let mut s = String::new();
+    s.push_str("| Kernel | Format | Max error (LSB) | RMS error (LSB) | Max error | cordic 0.1.5: max / RMS (LSB), inputs that panic |\n");
+    s.push_str("|---|---|---:|---:|---:|---|\n");
+    for &(k, f, frac, bound, unit) in rows {
+        let abs = bound.max_lsb * ulp(frac);
+        let abs = if unit.is_empty() {
+            format!("{abs:.2e}")
+        } else {
+            format!("{abs:.2e} {unit}")
+        };
+        let kernel = k.split(',').next().unwrap_or(k);
+        let theirs = match cordic_figure(kernel, f) {
+            Some((mx, rms, p, n)) => {
+                format!(
+                    "{mx:.2} / {rms:.2}, {:.1} % panic",
+                    100.0 * p as f64 / n as f64
+                )
+            }
+            None => "no such function".to_string(),
+        };
+        s.push_str(&format!(
+            "| {k} | {f} | {:.2} | {:.2} | {abs} | {theirs} |\n",
+            bound.max_lsb, bound.rms_lsb
+        ));
+    }
+    s
 }

@@ -4,13 +4,15 @@
 //! Grids: the light variants of the accuracy grids (`qmath_common.rs`), because every
 //! cordic call runs inside `catch_unwind` and a panic costs microseconds:
 //! - atan2: `atan2_grid_i32(frac, light)` for I16F16, I4F28, I3F29 (266 117 pairs); for
-//!   I4F12 all 65 536 `y` for every 21st `x` of the `atan2_i16` set (101 `x`, 6.6 M pairs).
+//!   I4F12 all 65 536 `y` for every 21st `x` of the `atan2_i16` set (102 `x`, 6.7 M pairs).
 //!   (0, 0) is left out on both sides: cordic returns pi/2 there, we return 0.
 //! - sin_cos: `sincos_grid_i32(frac, light, false)` (angles within [-8 pi, 8 pi]: cordic
 //!   reduces the range by subtracting pi in a loop) and all 65 536 I4F12 angles.
 //! - sqrt: `sqrt_grid_i32(frac, light)` (126 000 values) and all 32 768 I4F12 values >= 0.
 //!
 //! Errors are in LSB against f64 over the inputs on which cordic returned; panics counted.
+// Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 #[path = "qmath_common.rs"]
 mod common;
@@ -87,8 +89,19 @@ impl Side {
             1
         }
     }
-    /// Ours is no worse than cordic in max and RMS error, and never panics.
+    /// Ours is no worse than cordic in max and RMS error (it never panics: any panic of ours
+    /// fails the test), and cordic's figures are the published ones in `CORDIC`.
     fn assert_ours_better(&self) {
+        let mut parts = self.theirs.name.split_whitespace().skip(1);
+        let (kernel, format) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+        let (mx, rms, panics, inputs) =
+            cordic_figure(kernel, format).expect("no published cordic figure");
+        assert_eq!(
+            (up2(self.theirs.max), up2(self.theirs.rms()), self.panics),
+            (mx, rms, panics),
+            "cordic {kernel} {format}: measured figures differ from the published ones"
+        );
+        assert_eq!(self.ours.n / self.per_input(), inputs);
         assert!(self.ours.n > 0 && self.theirs.n > 0);
         assert!(
             self.ours.max <= self.theirs.max,

@@ -8,6 +8,8 @@
 //!   (+-8 rad, +-4 rad for frac 28, 29); 1 000 000 seeded full-range bit patterns; every multiple of pi/4
 //!   that the format holds, +-3 LSB around each; the edge values (0, +-1, powers of two +-2,
 //!   MIN, MAX). Every other `frac` in 16..=29 runs a lighter version.
+// Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 #[path = "qmath_common.rs"]
 mod common;

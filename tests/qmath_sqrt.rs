@@ -9,6 +9,8 @@
 //!   0 / MAX results.
 //!
 //! rsqrt's "exact" value is `min(2^(1.5 frac) / sqrt(x), MAX)`, the saturated result.
+// Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 #[path = "qmath_common.rs"]
 mod common;

@@ -272,12 +272,12 @@ fn step_i64(v: i64, i: u32) -> i64 {
 // After folding to the first octant (0 <= y <= x, x > 0), iterations i = 1..=n rotate the
 // vector towards the x axis. The y coordinate is kept scaled, w_i = y_i * 2^(i-1), so that
 // it never loses low bits: w_{i+1} = 2 w_i - d_i x_i exactly, and |w_i| <= x_{i-1}. It is
-// stored as magnitude `m` and sign `pos`: m' = |2m - x| computed as m - (x - m) or
+// stored as magnitude `m` and a sign mask `neg`: m' = |2m - x| computed as m - (x - m) or
 // (x - m) - m, which cannot overflow since 0 <= m <= x. x only grows:
 // x_{i+1} = x_i + m_i 2^-(2i-1) (rounded), up to K' |v| with K' = prod_{i>=1} sqrt(1+4^-i)
 // = 1.16444, |v| <= sqrt(2) x_1, so x_n <= 1.6468 x_1. The angle accumulates in Q32 modulo
 // 2^32; its true final value lies in [-2^-n, pi/4 + 2^-n], so the wrapped value is exact.
-// After the last iteration the residual angle is within [0, 2^-n] of sign `pos`; adding
+// After the last iteration the residual angle is within [0, 2^-n] of the sign of w; adding
 // half of that interval leaves at most 2^-(n+1), and n = frac + 2 makes it 1/8 LSB.
 
 /// Vectoring CORDIC in `u32`: `x` in [2^30, 2^31], `0 <= y <= x`. Returns atan(y/x) in Q32
@@ -285,7 +285,7 @@ fn step_i64(v: i64, i: u32) -> i64 {
 #[inline(always)]
 fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
     let mut m = y;
-    let mut pos = true;
+    let mut neg: u32 = 0; // all ones while w_i < 0
     let mut z: u32 = 0;
     let mut i = 1;
     while i <= n {
@@ -294,11 +294,7 @@ fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
         } else {
             1u32 << (32 - i)
         };
-        z = if pos {
-            z.wrapping_add(a)
-        } else {
-            z.wrapping_sub(a)
-        };
+        z = z.wrapping_add((a ^ neg).wrapping_sub(neg)); // z +- a (mod 2^32)
         let x_old = x;
         let sh = 2 * i - 1;
         if sh < 32 {
@@ -306,21 +302,17 @@ fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
             // x + (m >> sh) stays below K' |v| (+ n rounding units), far under 2^32.
             x += ((m >> (sh - 1)) + 1) >> 1;
         }
+        // m' = |m - (x_old - m)|, sign flipped when m < x_old - m. Branch-free: `d` is the
+        // exact difference modulo 2^32 and `flip` (all ones or zero) negates it.
         let rest = x_old - m; // m <= x_old
-        if m >= rest {
-            m -= rest;
-        } else {
-            m = rest - m;
-            pos = !pos;
-        }
+        let flip = 0u32.wrapping_sub((m < rest) as u32);
+        let d = m.wrapping_sub(rest);
+        m = (d ^ flip).wrapping_sub(flip);
+        neg ^= flip;
         i += 1;
     }
     let half = 1u32 << (31 - n);
-    if pos {
-        z.wrapping_add(half)
-    } else {
-        z.wrapping_sub(half)
-    }
+    z.wrapping_add((half ^ neg).wrapping_sub(neg))
 }
 
 /// Vectoring CORDIC in `u16` state: `x` in [2^14, 2^15], `0 <= y <= x`; x_n <= 1.6468 * 2^15
@@ -328,7 +320,7 @@ fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
 #[inline(always)]
 fn vectoring_u16(mut x: u16, y: u16, n: u32) -> u32 {
     let mut m = y;
-    let mut pos = true;
+    let mut neg: u32 = 0;
     let mut z: u32 = 0;
     let mut i = 1;
     while i <= n {
@@ -337,11 +329,7 @@ fn vectoring_u16(mut x: u16, y: u16, n: u32) -> u32 {
         } else {
             1u32 << (32 - i)
         };
-        z = if pos {
-            z.wrapping_add(a)
-        } else {
-            z.wrapping_sub(a)
-        };
+        z = z.wrapping_add((a ^ neg).wrapping_sub(neg));
         let x_old = x;
         let sh = 2 * i - 1;
         if sh < 16 {
@@ -349,20 +337,14 @@ fn vectoring_u16(mut x: u16, y: u16, n: u32) -> u32 {
             x += ((m >> (sh - 1)) + 1) >> 1;
         }
         let rest = x_old - m;
-        if m >= rest {
-            m -= rest;
-        } else {
-            m = rest - m;
-            pos = !pos;
-        }
+        let flip16 = 0u16.wrapping_sub((m < rest) as u16);
+        let d = m.wrapping_sub(rest);
+        m = (d ^ flip16).wrapping_sub(flip16);
+        neg ^= flip16 as i16 as i32 as u32;
         i += 1;
     }
     let half = 1u32 << (31 - n);
-    if pos {
-        z.wrapping_add(half)
-    } else {
-        z.wrapping_sub(half)
-    }
+    z.wrapping_add((half ^ neg).wrapping_sub(neg))
 }
 
 /// Reads a Q32 octant angle known to lie in [-2^-14, pi/4 + 2^-14] out of its modulo-2^32 form.
@@ -515,15 +497,11 @@ fn rotate_q30(mut z: i32, n: u32) -> (i32, i32) {
             1i32 << (31 - i)
         };
         // |z| stays <= pi/4 + 2^-14: each step moves it towards 0 by a <= pi/4.
-        if z >= 0 {
-            x -= dx;
-            y += dy;
-            z -= a;
-        } else {
-            x += dx;
-            y -= dy;
-            z += a;
-        }
+        // Branch-free: s = -1 when z < 0, and (v ^ s) - s = -v then (|v| < 2^31).
+        let s = z >> 31;
+        x -= (dx ^ s) - s;
+        y += (dy ^ s) - s;
+        z -= (a ^ s) - s;
         i += 1;
     }
     (y, x)
@@ -543,15 +521,10 @@ fn rotate_q62(mut z: i64, n: u32) -> (i64, i64) {
         } else {
             1i64 << (62 - i)
         };
-        if z >= 0 {
-            x -= dx;
-            y += dy;
-            z -= a;
-        } else {
-            x += dx;
-            y -= dy;
-            z += a;
-        }
+        let s = z >> 63;
+        x -= (dx ^ s) - s;
+        y += (dy ^ s) - s;
+        z -= (a ^ s) - s;
         i += 1;
     }
     (y, x)
@@ -667,13 +640,11 @@ fn isqrt_round_u64(n: u64) -> u64 {
     let mut res: u64 = 0;
     let mut bit: u64 = 1 << ((63 - n.leading_zeros()) & !1);
     while bit != 0 {
+        // Branch-free: `take` is all ones when rem >= res + bit.
         let t = res + bit;
-        if rem >= t {
-            rem -= t;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
+        let take = 0u64.wrapping_sub((rem >= t) as u64);
+        rem -= t & take;
+        res = (res >> 1) + (bit & take);
         bit >>= 2;
     }
     if rem > res {
@@ -693,13 +664,11 @@ fn isqrt_round_u32(n: u32) -> u32 {
     let mut res: u32 = 0;
     let mut bit: u32 = 1 << ((31 - n.leading_zeros()) & !1);
     while bit != 0 {
+        // Branch-free: `take` is all ones when rem >= res + bit.
         let t = res + bit;
-        if rem >= t {
-            rem -= t;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
+        let take = 0u32.wrapping_sub((rem >= t) as u32);
+        rem -= t & take;
+        res = (res >> 1) + (bit & take);
         bit >>= 2;
     }
     if rem > res {
