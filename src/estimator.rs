@@ -244,6 +244,9 @@ struct Params<T: Scalar> {
     accel_gate: Option<T>,
     accel_lpf_s: Option<f64>,
     bias: Option<BiasParams<T>>,
+    /// Largest `| |R|² − 1 |` that two Newton steps bring below an LSB
+    /// (`2^-(F/4 + 2)`, fixed point only).
+    newton_limit: Option<T>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -354,6 +357,8 @@ impl<T: Scalar> Estimator<T> {
                 accel_gate: config.accel_gate_g.map(T::from_f64),
                 accel_lpf_s: config.accel_lpf_s,
                 bias,
+                newton_limit: T::FRAC_BITS
+                    .map(|f| T::from_f64(libm::ldexp(1.0, -((f / 4 + 2) as i32)))),
             },
             derived: None,
             rest: [T::ZERO, T::ZERO, T::ONE],
@@ -621,21 +626,27 @@ impl<T: Scalar> Estimator<T> {
                 acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
             }
         }
-        let now = acc.map(T::from_acc);
-        let len_err = dot(now, now).sub_s(T::ONE);
-        for i in 0..3 {
-            acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
-        }
-        match T::normalize3(acc.map(T::from_acc)) {
-            Some((unit, _)) => {
-                self.rest = unit;
-                self.rest_acc = acc;
-                // A length far from 1 (a saturated step) restarts the accumulator.
-                if len_err.abs_s() > T::ONE.half().half() {
-                    self.rest_acc = unit.map(T::to_acc);
+        // Back to unit length. Near 1 (the usual case), two Newton steps on the
+        // accumulator, R ← R − R·(|R|² − 1)/2, which leave |R| − 1 below an LSB;
+        // otherwise (and always for floats) an exact normalization.
+        let mut now = acc.map(T::from_acc);
+        let mut len_err = dot(now, now).sub_s(T::ONE);
+        match self.params.newton_limit {
+            Some(limit) if len_err.abs_s() <= limit => {
+                for _ in 0..2 {
+                    for i in 0..3 {
+                        acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
+                    }
+                    now = acc.map(T::from_acc);
+                    len_err = dot(now, now).sub_s(T::ONE);
                 }
+                self.rest = now;
+                self.rest_acc = acc;
             }
-            None => self.rest_acc = self.rest.map(T::to_acc),
+            _ => match T::normalize3(now) {
+                Some((unit, _)) => self.set_rest(unit),
+                None => self.rest_acc = self.rest.map(T::to_acc),
+            },
         }
     }
 

@@ -397,7 +397,8 @@ macro_rules! fixed_scalar {
                 let sum = s.iter().map(|&x| x * x).sum::<$wide>() >> F::U32; // < 3.0
                 let r = $rsqrt(sum as $bits, F::U32) as $wide; // in (0.57, 2]
                 let unit = s.map(|x| sat::<$bits, $wide>((x * r + (1 << (F::U32 - 1))) >> F::U32));
-                let norm = $sqrt(sum as $bits, F::U32) as $wide;
+                // |v| = sum · rsqrt(sum), scaled back: no second root.
+                let norm = (sum * r + (1 << (F::U32 - 1))) >> F::U32;
                 let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
                 Some((unit.map(Self::from_bits), Self::from_bits(norm)))
             }
