@@ -38,6 +38,12 @@ if [ "${SKIP_INSTALL:-0}" != 1 ]; then
     rustup component add rust-src >/dev/null 2>&1
 fi
 
+# The figures must all come from one state of the sources (checked again at the end).
+fingerprint() {
+    (cd "$ROOT" && find Cargo.toml Cargo.lock src mcu/Cargo.toml mcu/Cargo.lock mcu/bench-core mcu/data \
+        mcu/m0-fw mcu/avr-fw mcu/rv32-fw -type f -not -path '*/target/*' | sort | xargs cat | cksum)
+}
+FP=$(fingerprint)
 rm -rf "$OUT/logs" "$OUT/elf"
 mkdir -p "$OUT/logs" "$OUT/elf"
 cd "$MCU"
@@ -88,22 +94,40 @@ m0() {
 avr() {
     export CARGO_TARGET_DIR=$MCU/target/avr RUSTC_BOOTSTRAP=1
     cd "$MCU/avr-fw"
+    big_bases=""
+    # avr_one chip image variant: build (for the ATmega1284P if chip says so), run, record.
+    avr_one() {
+        tag=$2${3:++$3}
+        log=$OUT/logs/$1-$tag.log
+        if [ "$1" = atmega328p ]; then
+            dir=$CARGO_TARGET_DIR
+            cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || return 1
+        else
+            dir=$MCU/target/avr1284
+            CARGO_TARGET_DIR=$dir RUSTFLAGS="-C target-cpu=atmega1284p" \
+                cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || return 1
+        fi
+        elf=$OUT/elf/$1-$tag.elf
+        cp "$dir/avr-none/release/avr-fw.elf" "$elf"
+        timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$1" >"$log" 2>&1 || { echo "!! $1 $tag failed"; cat "$log"; }
+        printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "${3:++avr-libc}" "$log" "$(sizes avr-size "$elf")" >>"$OUT/runs-avr.tsv"
+    }
     for img in $IMAGES; do
         for variant in "" avrlibc; do
             case "$variant:$img" in avrlibc:est-f32|avrlibc:prims-f32|avrlibc:madgwick|avrlibc:mahony|:*) ;; *) continue ;; esac
-            tag=$img${variant:++$variant}
-            log=$OUT/logs/avr-$tag.log
-            chip=atmega328p
-            if ! cargo build -q --release --features "$(feats "$img" "$variant")" 2>"$log.build"; then
+            if ! avr_one atmega328p "$img" "$variant"; then
+                log=$OUT/logs/atmega328p-$img${variant:++$variant}.log
                 grep -q "overflowed" "$log.build" || { cat "$log.build"; return 1; }
-                chip=atmega1284p # too big for 32 KB: same core, 128 KB of flash
-                cargo build -q --release --features "$(feats "$img" "$variant") bigflash" 2>"$log.build" ||
-                    { cat "$log.build"; return 1; }
+                rm -f "$log.build"
+                # Too big for 32 KB: the ATmega1284P, same core and timings, 128 KB of flash;
+                # with its own base image for the flash and RAM deltas.
+                avr_one atmega1284p "$img" "$variant" || { cat "$OUT/logs/atmega1284p-$img${variant:++$variant}.log.build"; return 1; }
+                case $img in est-*) base=base-${img#est-} ;; madgwick|mahony) base=base-f32 ;; *) base="" ;; esac
+                if [ -n "$base" ] && ! echo "$big_bases" | grep -qw -- "$base"; then
+                    avr_one atmega1284p "$base" "" || return 1
+                    big_bases="$big_bases $base"
+                fi
             fi
-            elf=$OUT/elf/avr-$tag.elf
-            cp "$CARGO_TARGET_DIR/avr-none/release/avr-fw.elf" "$elf"
-            timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$chip" >"$log" 2>&1 || { echo "!! avr $tag failed"; cat "$log"; }
-            printf '%s\t%s\t%s\t%s\t%s\n' "$chip" "$img" "${variant:++avr-libc}" "$log" "$(sizes avr-size "$elf")" >>"$OUT/runs-avr.tsv"
         done
     done
 }
@@ -141,6 +165,11 @@ cat "$OUT"/runs-*.tsv >"$OUT/runs.tsv"
     echo "simavr $(dpkg-query -W -f '${Version}' simavr 2>/dev/null || echo '?'), avr-gcc $(avr-gcc -dumpversion), avr-libc $(dpkg-query -W -f '${Version}' avr-libc 2>/dev/null || echo '?')"
     [ "$LIB" = 1 ] || echo "the library did not build: no estimator figures"
 } >"$OUT/env.txt"
+if [ "$(fingerprint)" != "$FP" ]; then
+    echo "!! the sources changed while the firmware was built: the figures would mix two versions; rerun"
+    exit 1
+fi
 say "report"
+cargo build -q --release -p bench-core --features "$([ "$LIB" = 1 ] && echo inclino,)ahrs" --example report
 "$REPORT" "$OUT" "$ROOT/docs/COST.md"
 say "done: $OUT/cost.csv, docs/COST.md"

@@ -1,7 +1,10 @@
 /* Runs an AVR ELF in libsimavr and reports, for the cost harness:
  *   "region <k> cycles=<n>"  for every GPIOR0 write of 1 (start) then 2 (end),
  *   "checksum 0x<8 hex>"     for every four bytes written to GPIOR1 (little endian),
- *   "done" at GPIOR0 = 0xFF, "PANIC" at 0xEE (exit status 3).
+ *   "done" at GPIOR0 = 0xFF, "PANIC" at 0xEE (exit status 3),
+ *   "stack peak=<bytes> static=<bytes> free=<bytes>" at the end, and "STACK OVERFLOW" (exit
+ *   status 4) when the stack reached .data/.bss. The stack pointer is sampled after every
+ *   instruction; a region's "stack=" is its deepest point below the SP at its start marker.
  * Cycles are simavr's cycle counter (true ATmega328P cycles); the OUT of the start marker
  * is inside the region, the empty-step baseline region removes it.
  * build: gcc -O2 -o cycles cycles.c -lsimavr        (Debian: libsimavr-dev)
@@ -15,6 +18,8 @@
 
 static int done, region, in_region;
 static avr_cycle_count_t start;
+static uint16_t sp_start, sp_min_region, sp_min = 0xFFFF;
+static uint16_t sp(struct avr_t *avr) { return avr->data[R_SPL] | avr->data[R_SPH] << 8; }
 static uint32_t word; static int nbytes;
 
 static void on_gpior1(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *p)
@@ -27,9 +32,10 @@ static void on_gpior1(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *p)
 static void on_gpior0(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *p)
 {
     (void)addr; (void)p;
-    if (v == 1) { start = avr->cycle; in_region = 1; }
+    if (v == 1) { start = avr->cycle; in_region = 1; sp_start = sp_min_region = sp(avr); }
     else if (v == 2 && in_region) {
-        printf("region %d cycles=%llu\n", region++, (unsigned long long)(avr->cycle - start));
+        printf("region %d cycles=%llu stack=%u\n", region++, (unsigned long long)(avr->cycle - start),
+               (unsigned)(sp_start - sp_min_region));
         in_region = 0;
     } else if (v == 0xFF) { printf("done\n"); done = 1; }
     else if (v == 0xEE) { printf("PANIC\n"); done = 2; }
@@ -51,12 +57,19 @@ int main(int argc, char **argv)
     avr_register_io_write(avr, 0x3E /* GPIOR0 */, on_gpior0, NULL);
     avr_register_io_write(avr, 0x4A /* GPIOR1 */, on_gpior1, NULL);
     int st = cpu_Running;
-    while (!done && st != cpu_Done && st != cpu_Crashed && avr->cycle < max_cycles) st = avr_run(avr);
-    fflush(stdout);
-    if (!done) {
-        fprintf(stderr, "stopped without end marker (state %d) at cycle %llu\n", st,
-                (unsigned long long)avr->cycle);
-        return 1;
+    /* The C runtime copies .data and clears .bss from RAMSTART = ioend + 1. */
+    unsigned static_end = avr->ioend + 1 + f.datasize + f.bsssize;
+    while (!done && st != cpu_Done && st != cpu_Crashed && avr->cycle < max_cycles) {
+        st = avr_run(avr);
+        uint16_t s = sp(avr);
+        if (s < sp_min) sp_min = s;
+        if (s < sp_min_region) sp_min_region = s;
     }
+    if (!done) printf("stopped at pc 0x%x (state %d), cycle %llu\n", avr->pc, st, (unsigned long long)avr->cycle);
+    printf("stack peak=%u static=%u free=%d\n", (unsigned)(avr->ramend - sp_min),
+           static_end - (avr->ioend + 1), (int)sp_min - (int)static_end);
+    if (sp_min < static_end) { printf("STACK OVERFLOW\n"); fflush(stdout); return 4; }
+    fflush(stdout);
+    if (!done) return 1;
     return done == 1 ? 0 : 3;
 }

@@ -47,6 +47,8 @@ struct Row {
     per: f64,
     flash: Option<i64>,
     ram: Option<i64>,
+    /// AVR: deepest stack in the region, bytes below the SP at its start.
+    stack: Option<u64>,
 }
 
 fn parse_log(text: &str) -> (Vec<BTreeMap<String, u64>>, Vec<u32>, bool, bool) {
@@ -72,7 +74,7 @@ fn parse_log(text: &str) -> (Vec<BTreeMap<String, u64>>, Vec<u32>, bool, bool) {
                 }
             }
             Some("done") => done = true,
-            Some("PANIC") => panic = true,
+            Some("PANIC") | Some("STACK") => panic = true,
             _ => {}
         }
     }
@@ -110,6 +112,7 @@ fn main() {
     let mut errors = Vec::new();
     let mut rows: Vec<Row> = Vec::new();
     let mut checked = 0usize;
+    let mut crashes: Vec<String> = Vec::new();
     let mut sizes: BTreeMap<(String, String), (u64, u64)> = BTreeMap::new();
     for r in &runs {
         sizes.insert((r.chip.clone(), format!("{}{}", r.image, r.variant)), (r.flash, r.ram));
@@ -125,18 +128,13 @@ fn main() {
         let text = fs::read_to_string(&r.log).unwrap_or_default();
         let (regions, sums, done, panic) = parse_log(&text);
         let what = format!("{} {}{}", r.chip, r.image, r.variant);
-        if panic || !done {
-            errors.push(format!("{what}: firmware did not finish (panic: {panic}), see {}", r.log));
+        if regions.len() > host.regions.len() || sums.len() > host.sums.len() {
+            errors.push(format!("{what}: more output than the host expects, see {}", r.log));
             continue;
         }
-        if regions.len() != host.regions.len() {
-            errors.push(format!("{what}: {} timed regions, the host expects {}", regions.len(), host.regions.len()));
-            continue;
-        }
-        if sums.len() != host.sums.len() {
-            errors.push(format!("{what}: {} checksums, the host expects {}", sums.len(), host.sums.len()));
-            continue;
-        }
+        // Compare every checksum printed; a configuration's figures count only when its
+        // checksum was printed and equals the host's.
+        let mut verified: Vec<(&str, &str)> = Vec::new();
         for (t, (l, h)) in sums.iter().zip(&host.sums) {
             checked += 1;
             if t != h {
@@ -144,7 +142,24 @@ fn main() {
                     "{what}: CHECKSUM MISMATCH for {} {}: target {t:#010x}, host {h:#010x}",
                     l.precision, l.mode
                 ));
+            } else {
+                verified.push((l.precision, l.mode));
             }
+        }
+        if panic || !done {
+            crashes.push(format!(
+                "{} {} ({}{}): stopped after {} of {} timed regions and {} of {} checksums ({}); see {}",
+                r.chip,
+                r.image,
+                if r.variant.is_empty() { "" } else { "avr-libc float, " },
+                if panic { "panic or stack overflow" } else { "no end marker" },
+                regions.len(),
+                host.regions.len(),
+                sums.len(),
+                host.sums.len(),
+                unverified(&host, &verified),
+                r.log
+            ));
         }
         // Figures: each region minus the last baseline region before it, per iteration.
         let precision_of = |p: &str| if r.variant.is_empty() { p.to_string() } else { format!("{p}{}", r.variant) };
@@ -152,6 +167,9 @@ fn main() {
         for (m, l) in regions.iter().zip(&host.regions) {
             if l.kind == Kind::Baseline {
                 base = Some(m);
+                continue;
+            }
+            if !verified.contains(&(l.precision, l.mode)) {
                 continue;
             }
             let Some(b) = base else { continue };
@@ -177,6 +195,7 @@ fn main() {
                         per: (*v as f64 - *bv as f64) / l.iters as f64,
                         flash,
                         ram,
+                        stack: m.get("stack").copied(),
                     });
                 }
             }
@@ -205,7 +224,13 @@ fn main() {
         process::exit(1);
     }
     let envtext = fs::read_to_string(format!("{dir}/env.txt")).unwrap_or_default();
-    let md = markdown(&rows, &runs, &sizes, checked, &envtext);
+    if !crashes.is_empty() {
+        eprintln!("\n!!!!!!!!!! FIRMWARE THAT DID NOT FINISH (listed in the report) !!!!!!!!!!");
+        for c in &crashes {
+            eprintln!("  {c}");
+        }
+    }
+    let md = markdown(&rows, &runs, &sizes, checked, &envtext, &crashes);
     fs::write(md_path, md).unwrap_or_else(|e| {
         eprintln!("report: cannot write {md_path}: {e}");
         process::exit(2)
@@ -251,7 +276,26 @@ fn avr<'a>(rows: &'a [Row], precision: &str, mode: &str) -> (Option<&'a Row>, &'
     }
 }
 
-fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64, u64)>, checked: usize, envtext: &str) -> String {
+/// Configurations of an image whose figures are missing (not verified).
+fn unverified(host: &Rec, verified: &[(&str, &str)]) -> String {
+    let mut missing: Vec<String> = Vec::new();
+    for (l, _) in &host.sums {
+        let k = format!("{} {}", l.precision, l.mode);
+        if !verified.contains(&(l.precision, l.mode)) && !missing.contains(&k) {
+            missing.push(k);
+        }
+    }
+    format!("no figures for: {}", missing.join(", "))
+}
+
+fn markdown(
+    rows: &[Row],
+    runs: &[Run],
+    sizes: &BTreeMap<(String, String), (u64, u64)>,
+    checked: usize,
+    envtext: &str,
+    crashes: &[String],
+) -> String {
     let mut md = String::new();
     let w = &mut md;
     writeln!(w, "# Cost per update step on FPU-less chips").unwrap();
@@ -276,11 +320,22 @@ fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64,
     writeln!(w, "step. Primitive figures are per call over 16 operand sets × 4, minus an empty call of the same").unwrap();
     writeln!(w, "shape. Flash and RAM are the growth of the firmware image (`size`: text + data, data + bss) over").unwrap();
     writeln!(w, "the base image of the same type (input table and harness, empty step); the estimator state is").unwrap();
-    writeln!(w, "on the stack and not included. Release profile: opt-level 3, fat LTO, codegen-units 1.").unwrap();
+    writeln!(w, "on the stack, not in them: *AVR stack* is the deepest stack during the timed steps, bytes").unwrap();
+    writeln!(w, "below the stack pointer at the region's start (simavr samples SP after every instruction; the").unwrap();
+    writeln!(w, "ATmega328P has 2,048 B of SRAM). Release profile: opt-level 3, fat LTO, codegen-units 1.").unwrap();
     writeln!(w).unwrap();
     writeln!(w, "Bit-for-bit check: every firmware printed a checksum (FNV-1a over the raw bits of every output)").unwrap();
-    writeln!(w, "per configuration; all {checked} equal the host build of the same code (`mcu/bench-core`).").unwrap();
+    writeln!(w, "per configuration; all {checked} printed equal the host build of the same code (`mcu/bench-core`),").unwrap();
+    writeln!(w, "and only configurations whose checksum was printed and equal are reported.").unwrap();
     writeln!(w).unwrap();
+    if !crashes.is_empty() {
+        writeln!(w, "**Firmware that did not finish** (its later configurations have no figures):").unwrap();
+        writeln!(w).unwrap();
+        for c in crashes {
+            writeln!(w, "- {}", c.split("; see ").next().unwrap_or(c)).unwrap();
+        }
+        writeln!(w).unwrap();
+    }
 
     // --- the estimator and its peers ---
     let mut steps: Vec<(String, String)> = Vec::new();
@@ -293,8 +348,8 @@ fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64,
     }
     writeln!(w, "## Per update step").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "| type | mode | M0 cycles (est.) | M0 insns | AVR cycles | AVR cycles, avr-libc float | RV32 insns | flash M0 / AVR (B) |").unwrap();
-    writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|").unwrap();
+    writeln!(w, "| type | mode | M0 cycles (est.) | M0 insns | AVR cycles | AVR cycles, avr-libc float | RV32 insns | flash M0 / AVR (B) | AVR stack (B) |").unwrap();
+    writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|").unwrap();
     let mut bigflash = false;
     for (p, m) in &steps {
         let m0c = get(rows, "cortex-m0", p, m, "cycles");
@@ -306,7 +361,7 @@ fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64,
         let fl = |r: Option<&Row>| r.and_then(|r| r.flash).map(group).unwrap_or("–".into());
         writeln!(
             w,
-            "| {p} | {m} | {} | {} | {}{} | {}{} | {} | {} / {} |",
+            "| {p} | {m} | {} | {} | {}{} | {}{} | {} | {} / {} | {} |",
             fmt(m0c.map(|r| r.per)),
             fmt(m0i.map(|r| r.per)),
             fmt(a.map(|r| r.per)),
@@ -315,14 +370,16 @@ fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64,
             if al.is_some() { markl } else { "" },
             fmt(rv.map(|r| r.per)),
             fl(m0c),
-            fl(a)
+            fl(a),
+            a.and_then(|r| r.stack).map(|v| v.to_string()).unwrap_or("–".into())
         )
         .unwrap();
     }
     writeln!(w).unwrap();
     if bigflash {
-        writeln!(w, "² The image does not fit the ATmega328P's 32 KB of flash: linked for 128 KB and run on simavr's").unwrap();
-        writeln!(w, "ATmega1284P (the same AVR core with the same instruction timings and a 16-bit PC).").unwrap();
+        writeln!(w, "² The image does not fit the ATmega328P's 32 KB of flash: built for the ATmega1284P").unwrap();
+        writeln!(w, "(`-C target-cpu=atmega1284p`: the same AVR core and instruction timings, 16-bit PC, 128 KB").unwrap();
+        writeln!(w, "of flash, 16 KB of SRAM) and run on simavr's model of it.").unwrap();
         writeln!(w).unwrap();
     }
     let bases: Vec<String> = sizes
@@ -389,28 +446,30 @@ fn markdown(rows: &[Row], runs: &[Run], sizes: &BTreeMap<(String, String), (u64,
     md
 }
 
-/// The issue's aims, checked against the figures.
+/// The issue's aims, checked against the figures (the article's algorithm only).
 fn aims(w: &mut String, rows: &[Row]) {
     let q = ["I16F16", "I4F28", "I4F12"];
-    let best = |chip: &str, metric: &str| {
-        rows.iter()
-            .filter(|r| r.kind == Kind::Step && r.chip == chip && r.metric == metric && q.contains(&r.precision.as_str()))
-            .min_by(|a, b| a.per.total_cmp(&b.per))
-    };
+    let on = |r: &Row, chip: &str| r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p");
     let mut lines = Vec::new();
-    for (chip, metric, aim) in [("cortex-m0", "cycles", 2500.0), ("atmega328p", "cycles", 12000.0)] {
-        let Some(b) = best(chip, metric) else { continue };
+    for (chip, aim) in [("cortex-m0", 2500.0), ("atmega328p", 12000.0)] {
+        let best = rows
+            .iter()
+            .filter(|r| r.kind == Kind::Step && on(r, chip) && r.metric == "cycles" && r.mode.starts_with("article"))
+            .filter(|r| q.contains(&r.precision.as_str()))
+            .min_by(|a, b| a.per.total_cmp(&b.per));
+        let Some(b) = best else { continue };
         let f32_same = rows.iter().find(|r| {
-            r.kind == Kind::Step && r.metric == metric && r.mode == b.mode && r.precision == "f32" && (r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p"))
+            r.kind == Kind::Step && on(r, chip) && r.metric == "cycles" && r.mode == b.mode && r.precision == "f32"
         });
         let ratio = f32_same.map(|f| f.per / b.per);
         lines.push(format!(
-            "- {chip}: best Q format {} {} at {} {metric} per step (aim ≤ {}: {}); f32 soft float, same mode: {} ({}).",
+            "- {chip}: best Q format {} ({}) at {} cycles per step (aim ≤ {}: {}){}; f32 soft float, same mode: {} cycles ({}).",
             b.precision,
             b.mode,
             fmt(Some(b.per)),
             group(aim as i64),
             if b.per <= aim { "met" } else { "**not met**" },
+            if b.chip == "atmega1284p" { ", measured on the ATmega1284P model: the image does not fit 32 KB" } else { "" },
             fmt(f32_same.map(|f| f.per)),
             match ratio {
                 Some(x) => format!("{x:.1}× the Q format's cost; aim ≥ 5×: {}", if x >= 5.0 { "met" } else { "**not met**" }),
@@ -419,7 +478,7 @@ fn aims(w: &mut String, rows: &[Row]) {
         ));
     }
     if !lines.is_empty() {
-        writeln!(w, "Aims of issue 4:").unwrap();
+        writeln!(w, "Aims of issue 4 (the article's algorithm):").unwrap();
         writeln!(w).unwrap();
         for l in lines {
             writeln!(w, "{l}").unwrap();
@@ -440,12 +499,18 @@ fn dominates(w: &mut String, rows: &[Row]) {
     writeln!(w, "kernels, measured one by one on the same chip (cycles on M0 and AVR, instructions on RV32);").unwrap();
     writeln!(w, "steps in the Rz≈0 fallback skip the trigonometry, so the sum can exceed the mean step.").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "| chip | type | step (SinTan) | atan2 | sin_cos | sqrt | normalize2 | normalize3 | mul_s | 2·(atan2 + sin_cos + normalize2 + normalize3) + sqrt + 8·mul_s |").unwrap();
+    writeln!(w, "| chip | type | step (article SinTan) | atan2 | sin_cos | sqrt | normalize2 | normalize3 | mul_s | 2·(atan2 + sin_cos + normalize2 + normalize3) + sqrt + 8·mul_s |").unwrap();
     writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|").unwrap();
-    for (chip, metric) in [("cortex-m0", "cycles"), ("atmega328p", "cycles"), ("atmega1284p", "cycles"), ("rv32imc", "insns")] {
+    for (chip, metric) in [("cortex-m0", "cycles"), ("AVR", "cycles"), ("rv32imc", "insns")] {
         for p in ["f32", "f64", "I16F16", "I4F28", "I4F12"] {
-            let g = |m: &str| get(rows, chip, p, m, metric).map(|r| r.per);
-            let step = g("SinTan");
+            let g = |m: &str| {
+                if chip == "AVR" {
+                    avr(rows, p, m).0.map(|r| r.per)
+                } else {
+                    get(rows, chip, p, m, metric).map(|r| r.per)
+                }
+            };
+            let step = g("article SinTan");
             let (a, s, sq) = (g("Scalar::atan2"), g("Scalar::sin_cos"), g("Scalar::sqrt"));
             let (n2, n3, mu) = (g("Scalar::normalize2"), g("Scalar::normalize3"), g("Scalar::mul_s"));
             if step.is_none() && a.is_none() {

@@ -1,13 +1,15 @@
 //! The library's estimator: `Estimator::update` for every mode of one type.
 use super::{check_steps, time_steps, Harness, Kind, Label, Prec, StepOut, Stepper, DT_S};
-use inclino::{Config, Estimator, Form, Scalar, TimeStep};
+use inclino::{Config, Estimator, Form, Mode, Scalar, TimeStep};
 
 /// The configurations measured: name and settings (everything else at its default).
 /// Add a line here when the library gains a mode.
-pub fn modes() -> [(&'static str, Config); 2] {
+pub fn modes() -> [(&'static str, Config); 4] {
     [
-        ("SinTan", Config { form: Form::SinTan, ..Config::default() }),
-        ("CotSec", Config { form: Form::CotSec, ..Config::default() }),
+        ("article SinTan", Config { form: Form::SinTan, ..Config::default() }),
+        ("article CotSec", Config { form: Form::CotSec, ..Config::default() }),
+        ("rotation", Config { mode: Mode::Rotation, ..Config::default() }),
+        ("Config::rotation()", Config::rotation()),
     ]
 }
 
@@ -33,20 +35,20 @@ fn build<T: Scalar>(c: &Config) -> Option<Est<T>> {
     Some(Est { e: Estimator::new(c).ok()?, dt: TimeStep::from_seconds(DT_S).ok()? })
 }
 
-/// Timed regions (one per mode), then the checksums (one per mode).
+/// Per mode: its timed region, then its checksum (so that a firmware that stops in a later
+/// mode has verified the figures before it).
 pub fn run<P: Prec + Scalar, H: Harness>(h: &mut H) {
-    let modes = modes();
-    for (name, c) in &modes {
-        match build::<P>(c) {
-            Some(mut e) => time_steps::<P, _, H>(h, Kind::Step, name, &mut e),
-            // A configuration the type rejects: an empty region, and checksum 0 below.
-            None => time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty),
-        }
-    }
-    for (name, c) in &modes {
-        match build::<P>(c) {
-            Some(mut e) => check_steps::<P, _, H>(h, name, &mut e, 4),
-            None => h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode: name, iters: 0 }, 0),
+    for (name, c) in &modes() {
+        match (build::<P>(c), build::<P>(c)) {
+            (Some(mut timed), Some(mut checked)) => {
+                time_steps::<P, _, H>(h, Kind::Step, name, &mut timed);
+                check_steps::<P, _, H>(h, name, &mut checked, 4);
+            }
+            // A configuration the type rejects: an empty region and checksum 0.
+            _ => {
+                time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty);
+                h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode: name, iters: 0 }, 0);
+            }
         }
     }
 }

@@ -309,6 +309,8 @@ fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, mode: &'static str
             P::mix(*v, &mut f);
         }
         f.word(o.flags);
+        #[cfg(feature = "trace")]
+        h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: i as u32 }, f.0);
         i += 1;
     }
     h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: N as u32 }, f.0);
