@@ -4,7 +4,8 @@
 //! - I4F12 (`atan2_i16`, frac 12): every `y` (all 65 536) for each `x` in: all |x| <= 512,
 //!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
 //!   MIN, MAX): 2 138 `x` values, 140 million pairs. The full 2^32 sweep is
-//!   `atan2_i16_all_pairs` (ignored: about 2 minutes on 2 cores).
+//!   `atan2_i16_all_pairs` (ignored: about 5 minutes on 2 cores;
+//!   last run: max 0.6946 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
 //!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
 //! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
 //!   4 096 angles each), 1 000 000 seeded full-range pairs, 1 000 000 seeded pairs of random
@@ -189,8 +190,8 @@ fn atan2_i16_exact_values() {
     }
 }
 
-/// Every one of the 2^32 (y, x) pairs for I4F12. About 2 minutes on 2 cores: run with
-/// `cargo test --release --test qmath_atan2 -- --ignored --nocapture`.
+/// Every one of the 2^32 (y, x) pairs for I4F12. About 5 minutes on 2 cores: run with
+/// `cargo test --test qmath_atan2 -- --ignored --nocapture` (test profile: overflow checks on).
 #[test]
 #[ignore]
 fn atan2_i16_all_pairs() {

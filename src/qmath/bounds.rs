@@ -37,23 +37,23 @@ pub const ATAN2_I4F12: ErrorBound = ErrorBound {
 };
 /// `sin_cos_i32`, I16F16 (sine and cosine together).
 pub const SIN_COS_I16F16: ErrorBound = ErrorBound {
-    max_lsb: 0.75,
-    rms_lsb: 0.3,
+    max_lsb: 0.54,
+    rms_lsb: 0.29,
 };
 /// `sin_cos_i32`, I4F28.
 pub const SIN_COS_I4F28: ErrorBound = ErrorBound {
-    max_lsb: 0.75,
-    rms_lsb: 0.31,
+    max_lsb: 0.54,
+    rms_lsb: 0.29,
 };
 /// `sin_cos_i32`, I3F29.
 pub const SIN_COS_I3F29: ErrorBound = ErrorBound {
-    max_lsb: 0.75,
-    rms_lsb: 0.31,
+    max_lsb: 0.57,
+    rms_lsb: 0.29,
 };
 /// `sin_cos_i16`, I4F12.
 pub const SIN_COS_I4F12: ErrorBound = ErrorBound {
-    max_lsb: 0.74,
-    rms_lsb: 0.31,
+    max_lsb: 0.53,
+    rms_lsb: 0.29,
 };
 /// `sqrt_i32`, every `frac` in 16..=29 (correctly rounded).
 pub const SQRT_I32: ErrorBound = ErrorBound {
@@ -97,13 +97,13 @@ pub const ATAN2_I16_ANY_FRAC: ErrorBound = ErrorBound {
 };
 /// `sin_cos_i32`, every `frac` in 16..=29 (lighter sweep).
 pub const SIN_COS_I32_ANY_FRAC: ErrorBound = ErrorBound {
-    max_lsb: 0.75,
-    rms_lsb: 0.31,
+    max_lsb: 0.57,
+    rms_lsb: 0.29,
 };
 /// `sin_cos_i16`, every `frac` in 8..=13 (exhaustive).
 pub const SIN_COS_I16_ANY_FRAC: ErrorBound = ErrorBound {
-    max_lsb: 0.75,
-    rms_lsb: 0.31,
+    max_lsb: 0.57,
+    rms_lsb: 0.29,
 };
 /// `rsqrt_i32`, every `frac` in 16..=29, every `x > 0` swept (saturated results compared
 /// with the saturated exact value).

@@ -124,17 +124,14 @@ const INV_GAIN_Q30: [i32; 24] = [
     0x26dd_3b6a,
 ];
 
-/// `1 / K_n` in Q62, n = 24..=32 (index n - 24): the 64-bit rotation uses n = frac + 3 >= 24.
-const INV_GAIN_Q62: [i64; 9] = [
-    0x26dd_3b6a_10d7_b083,
-    0x26dd_3b6a_10d7_9d14,
-    0x26dd_3b6a_10d7_9839,
-    0x26dd_3b6a_10d7_9702,
-    0x26dd_3b6a_10d7_96b4,
-    0x26dd_3b6a_10d7_96a0,
-    0x26dd_3b6a_10d7_969c,
-    0x26dd_3b6a_10d7_969a,
-    0x26dd_3b6a_10d7_969a,
+/// `1 / K_n` in Q62, n = 13..=17 (index n - 13): the 64-bit rotation runs
+/// n = (frac + 6) / 2 iterations for frac in 21..=29.
+const INV_GAIN_Q62: [i64; 5] = [
+    0x26dd_3b70_8b0c_282c,
+    0x26dd_3b6b_af64_bb04,
+    0x26dd_3b6a_787a_dfb5,
+    0x26dd_3b6a_2ac0_68e1,
+    0x26dd_3b6a_1751_cb2c,
 ];
 
 /// pi/2 and pi in Q32 (as `i64`), for unfolding the atan2 octant.
@@ -253,15 +250,6 @@ fn step_i32(v: i32, i: u32) -> i32 {
         v
     } else {
         rshr_i32(v, i)
-    }
-}
-
-#[inline(always)]
-fn step_i64(v: i64, i: u32) -> i64 {
-    if i == 0 {
-        v
-    } else {
-        rshr_i64(v, i)
     }
 }
 
@@ -481,14 +469,36 @@ fn reduce_q31(angle: i32, q: i32, frac: u32) -> i32 {
         .wrapping_sub(lo)
 }
 
-/// CORDIC rotation on `i32`: state Q30, angle Q31 (|z| <= 0.8), `n` = iterations (<= 23).
-/// Returns (sin, cos) of `z` in Q30. |x|, |y| <= |v| <= 2^30 (1 + n 2^-30), far from 2^31.
+/// `a * b / 2^31` truncated toward zero, for `|a| <= 2^31 - 1` and any `b`, with one
+/// 32x32 high multiply (`|a| << 1` fits `u32`; the result is at most `|b|`).
 #[inline(always)]
-fn rotate_q30(mut z: i32, n: u32) -> (i32, i32) {
-    let mut x = INV_GAIN_Q30[n as usize];
+fn mul_q31(a: i32, b: i32) -> i32 {
+    let m = mul_hi_u32(a.unsigned_abs() << 1, b.unsigned_abs()) as i32;
+    if (a ^ b) < 0 {
+        -m
+    } else {
+        m
+    }
+}
+
+/// Number of CORDIC rotation iterations for `frac`: after k iterations the residual angle is
+/// below 2^-(k-1), and the final first-order rotation by it errs by z^2/2 <= 2^-(2k-1), at
+/// most 2^-(frac+4) for k = ceil((frac + 5) / 2).
+#[inline(always)]
+const fn rotation_iters(frac: u32) -> u32 {
+    (frac + 6) / 2
+}
+
+/// CORDIC rotation on `i32`: state Q30, angle Q31 (|z| <= 0.8), `k` iterations (<= 23),
+/// then the first-order rotation by the residual angle (two 32x32 high multiplies) in place
+/// of the remaining iterations. Returns (sin, cos) of `z` in Q30.
+/// |x|, |y| <= |v| <= 2^30 (1 + 2^-20), far from 2^31.
+#[inline(always)]
+fn rotate_q30(mut z: i32, k: u32) -> (i32, i32) {
+    let mut x = INV_GAIN_Q30[k as usize];
     let mut y: i32 = 0;
     let mut i = 0;
-    while i < n {
+    while i < k {
         let dx = step_i32(y, i);
         let dy = step_i32(x, i);
         let a = if i < 11 {
@@ -504,30 +514,38 @@ fn rotate_q30(mut z: i32, n: u32) -> (i32, i32) {
         z -= (a ^ s) - s;
         i += 1;
     }
-    (y, x)
+    // Residual |z| < 2^-(k-1): rotate by it to first order, x -= y z, y += x z (Q30 * Q31
+    // >> 31 = Q30; each product is below 2^30 2^-(k-1)).
+    let dx = mul_q31(y, z);
+    let dy = mul_q31(x, z);
+    (y + dy, x - dx)
 }
 
-/// CORDIC rotation on `i64`: state Q62, angle Q62, `n` in 24..=32.
+/// CORDIC rotation on `i64`: state Q62, angle Q62, `k` in 13..=17 iterations, then the
+/// first-order rotation by the residual angle from the top 32 bits of x and y (error
+/// 2^-45 at most). Floor shifts: the Q62 state has 33 guard bits over the output.
 #[inline(always)]
-fn rotate_q62(mut z: i64, n: u32) -> (i64, i64) {
-    let mut x = INV_GAIN_Q62[(n - 24) as usize];
+fn rotate_q62(mut z: i64, k: u32) -> (i64, i64) {
+    let mut x = INV_GAIN_Q62[(k - 13) as usize];
     let mut y: i64 = 0;
     let mut i = 0;
-    while i < n {
-        let dx = step_i64(y, i);
-        let dy = step_i64(x, i);
-        let a = if i < 22 {
-            ATAN_Q62[i as usize]
-        } else {
-            1i64 << (62 - i)
-        };
+    while i < k {
+        let dx = y >> i;
+        let dy = x >> i;
+        let a = ATAN_Q62[i as usize];
         let s = z >> 63;
         x -= (dx ^ s) - s;
         y += (dy ^ s) - s;
         z -= (a ^ s) - s;
         i += 1;
     }
-    (y, x)
+    // |z| < atan(2^-(k-1)) 2^62 < 2^(63-k): zs = z 2^-(33-k) < 2^30, unit 2^-(29+k).
+    // x, y < 2^62 (1 + 2^-30): x >> 32 < 2^30 + 1, unit 2^-30. The product / 2^31 has unit
+    // 2^-(28+k); << (34 - k) brings it to Q62.
+    let zs = (z >> (33 - k)) as i32;
+    let dx = (mul_q31((y >> 32) as i32, zs) as i64) << (34 - k);
+    let dy = (mul_q31((x >> 32) as i32, zs) as i64) << (34 - k);
+    (y + dy, x - dx)
 }
 
 /// Applies the quadrant `q` (mod 4) to (sin r, cos r).
@@ -559,7 +577,8 @@ fn clamp_i32(v: i32, one: i32) -> i32 {
 ///   (`frac <= 20`) or 2^-62 (`frac > 20`), so even the largest I16F16 angle (32 768 rad)
 ///   keeps full accuracy. `|sin|, |cos| <= 1.0` (clamped to `1 << frac`).
 /// - `frac`: 16..=29, clamped otherwise.
-/// - Method: `frac + 3` CORDIC rotation iterations from the precomputed inverse gain; state
+/// - Method: `(frac + 6) / 2` CORDIC rotation iterations from the precomputed inverse gain,
+///   then a first-order rotation by the residual angle (two 32x32 high multiplies); state
 ///   `i32` in Q30 for `frac <= 20`, `i64` in Q62 above (32 bits cannot carry 29 fractional
 ///   bits plus the CORDIC rounding noise). No division; one 32x32 high multiply for the
 ///   quadrant, plus one `i64` multiply in the reduction when `frac > 20`.
@@ -573,7 +592,7 @@ pub fn sin_cos_i32(angle: i32, frac: u32) -> (i32, i32) {
     let mag = angle.unsigned_abs();
     let q = quadrant_u32(mag, frac);
     let one = 1i32 << frac;
-    let n = frac + 3;
+    let n = rotation_iters(frac);
     let (s, c) = if frac <= 20 {
         let r = reduce_q31(mag as i32, q, frac);
         let (s, c) = rotate_q30(r, n);
@@ -603,7 +622,8 @@ pub fn sin_cos_i32(angle: i32, frac: u32) -> (i32, i32) {
 /// - Domain: every bit pattern (exact reduction as in `sin_cos_i32`); `|out| <= 1.0`.
 /// - `frac`: 8..=13, clamped otherwise.
 /// - Method: quadrant from a 16x16->32 multiply, Cody-Waite reduction to Q31 in `i32`,
-///   `frac + 3` CORDIC rotation iterations in `i32` (Q30 state; 16-bit state would lose
+///   `(frac + 6) / 2` CORDIC rotation iterations in `i32` plus the first-order finish (Q30
+///   state; 16-bit state would lose
 ///   about 3 LSB to rounding). No `i64`.
 /// - Error: I4F12 [`bounds::SIN_COS_I4F12`], exhaustive over all 65 536 angles.
 #[inline]
@@ -614,7 +634,7 @@ pub fn sin_cos_i16(angle: i16, frac: u32) -> (i16, i16) {
     let t = mag * FRAC_2_PI_Q15;
     let q = (((t >> (15 + frac - 1)) + 1) >> 1) as i32; // <= 82
     let r = reduce_q31(mag as i32, q, frac);
-    let (s, c) = rotate_q30(r, frac + 3);
+    let (s, c) = rotate_q30(r, rotation_iters(frac));
     let one = 1i32 << frac;
     let s = clamp_i32(rshr_i32(s, 30 - frac), one) as i16;
     let c = clamp_i32(rshr_i32(c, 30 - frac), one) as i16;
