@@ -432,19 +432,19 @@ macro_rules! fixed_scalar {
             #[inline]
             fn mul_add_coef(self, c: &Self::Coef) -> Self {
                 // Fast path in the double-width integer (i32 for 16-bit formats,
-                // a native multiply on 8- and 16-bit chips); i64 otherwise.
+                // a native multiply on 8- and 16-bit chips): with |mant| below
+                // 2^(BITS−1) the product is exact there, no check needed.
                 let x = self.to_bits() as $wide;
-                let fast = match (<$wide>::try_from(c.mant), <$wide>::try_from(c.bias)) {
-                    (Ok(m), Ok(b)) if c.shift < <$wide>::BITS => {
-                        x.checked_mul(m).and_then(|p| p.checked_add(b))
+                if mant_fits(c.mant, <$bits>::BITS) && c.shift < <$wide>::BITS {
+                    let p = x * c.mant as $wide;
+                    if let Some(acc) = <$wide>::try_from(c.bias)
+                        .ok()
+                        .and_then(|b| p.checked_add(b))
+                    {
+                        return Self::from_bits(sat::<$bits, $wide>(acc >> c.shift));
                     }
-                    _ => None,
-                };
-                let bits = match fast {
-                    Some(acc) => sat::<$bits, $wide>(acc >> c.shift),
-                    None => sat::<$bits, i64>(c.apply_wide(x as i64)),
-                };
-                Self::from_bits(bits)
+                }
+                Self::from_bits(sat::<$bits, i64>(c.apply_wide(x as i64)))
             }
             #[inline]
             fn count_mul_add(n: i32, c: &Self::Coef) -> Self {
@@ -463,20 +463,35 @@ macro_rules! fixed_scalar {
             }
             #[inline]
             fn acc_mul_add(a: Self::Acc, x: Self, c: &Self::Coef) -> Self::Acc {
-                // x·mant is exact in the wide type for 32-bit formats (31 × 31 bits)
-                // and for 16-bit ones (15 × 15 bits); it is in units of 2^-shift
-                // raw bits, the accumulator in 2^-BITS raw bits.
-                let m = <$wide>::try_from(c.mant).unwrap_or(if c.mant < 0 {
-                    <$wide>::MIN
+                // x·mant is in units of 2^-shift raw bits, the accumulator in
+                // 2^-BITS raw bits. The product is exact in the wide type when the
+                // mantissa has at most BITS−1 bits (every coefficient of coef());
+                // a wider one (count_coef()'s, on a 16-bit format) goes through i64.
+                let p: $wide = if mant_fits(c.mant, <$bits>::BITS) {
+                    x.to_bits() as $wide * c.mant as $wide
                 } else {
-                    <$wide>::MAX
-                });
-                let p = (x.to_bits() as $wide).saturating_mul(m);
-                let s = c.shift as i32 - <$bits>::BITS as i32;
+                    sat::<$wide, i64>((x.to_bits() as i64 * c.mant as i64) >> (<$wide>::BITS / 2))
+                };
+                let s = c.shift as i32
+                    - if mant_fits(c.mant, <$bits>::BITS) {
+                        0
+                    } else {
+                        (<$wide>::BITS / 2) as i32
+                    }
+                    - <$bits>::BITS as i32;
                 let term = if s >= 0 {
                     p >> (s.min(<$wide>::BITS as i32 - 1) as u32)
                 } else {
-                    p.saturating_mul(1 << ((-s).min(<$bits>::BITS as i32) as u32))
+                    // A left shift, saturated by comparison (no multiply).
+                    let k = (-s).min(<$wide>::BITS as i32 - 1) as u32;
+                    let lim = <$wide>::MAX >> k;
+                    if p > lim {
+                        <$wide>::MAX
+                    } else if p < -lim {
+                        <$wide>::MIN
+                    } else {
+                        p << k
+                    }
                 };
                 a.saturating_add(term)
             }
@@ -492,16 +507,22 @@ fn scale_shift(lz: i32, bits: u32, frac: u32) -> i32 {
     frac as i32 - (bits as i32 - lz)
 }
 
-/// Arithmetic shift left for `shift >= 0`, right otherwise, within a wide integer.
+/// Arithmetic shift left for `shift >= 0`, right (rounded to nearest) otherwise,
+/// within a wide integer (the caller keeps the left shift from overflowing).
 #[inline]
 fn shl_signed<W>(x: W, shift: i32) -> W
 where
-    W: core::ops::Shl<u32, Output = W> + core::ops::Shr<u32, Output = W>,
+    W: core::ops::Shl<u32, Output = W>
+        + core::ops::Shr<u32, Output = W>
+        + core::ops::Add<Output = W>
+        + From<i8>,
 {
     if shift >= 0 {
         x << shift as u32
     } else {
-        x >> (-shift) as u32
+        let k = (-shift) as u32;
+        // |x| < 2^(BITS−1) of the narrow type, so adding half cannot overflow.
+        (x + (W::from(1) << (k - 1))) >> k
     }
 }
 
@@ -524,6 +545,13 @@ where
     }
 }
 
+/// `|mant| < 2^(bits − 1)`: its product with a `bits`-wide value is exact in
+/// the double-width integer.
+#[inline]
+fn mant_fits(mant: i32, bits: u32) -> bool {
+    (mant.unsigned_abs() as u64) < (1u64 << (bits - 1))
+}
+
 /// Integer bounds for saturation.
 trait Bounded {
     const MIN_VALUE: Self;
@@ -536,6 +564,10 @@ impl Bounded for i16 {
 impl Bounded for i32 {
     const MIN_VALUE: Self = i32::MIN;
     const MAX_VALUE: Self = i32::MAX;
+}
+impl Bounded for i64 {
+    const MIN_VALUE: Self = i64::MIN;
+    const MAX_VALUE: Self = i64::MAX;
 }
 
 fixed_scalar!(

@@ -1,0 +1,181 @@
+//! The Scalar primitives the estimator builds on: coefficients, accumulators,
+//! normalization, conversions, against f64.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
+use inclino::Scalar;
+
+/// Slopes the estimator uses (time steps, weights, ±1/2) and a few extremes.
+const SLOPES: [f64; 9] = [
+    1.0 / 285.714,
+    0.0035 * 0.9965,
+    1e-6,
+    0.5,
+    -0.5,
+    0.999,
+    2.0 * 0.001,
+    1.0,
+    -3.0,
+];
+
+/// `mul_add_coef`: within half an LSB of `x·k` (plus the 2^-(m−1) relative
+/// rounding of the mantissa), for every 16-bit value, or a sweep of 32-bit ones.
+fn coef_products<T: Scalar>(xs: impl Iterator<Item = T> + Clone, frac: i32, mant_bits: i32) {
+    let lsb = 2f64.powi(-frac);
+    for k in SLOPES {
+        let c = T::coef(k, 0.0).unwrap();
+        for x in xs.clone() {
+            let want = x.to_f64() * k;
+            let got = x.mul_add_coef(&c).to_f64();
+            let tol = 0.5 * lsb + want.abs() * 2f64.powi(1 - mant_bits) + 1e-12;
+            let clipped = want.abs() >= T::max_f64();
+            assert!(
+                clipped || (got - want).abs() <= tol,
+                "{x:?} * {k}: {got} vs {want}"
+            );
+        }
+    }
+}
+
+/// `acc_mul_add` adds `x·k` with the accumulator's precision (guard bits), and
+/// `from_acc(to_acc(x)) == x`.
+fn accumulators<T: Scalar>(
+    xs: impl Iterator<Item = T> + Clone,
+    frac: i32,
+    guard: i32,
+    mant_bits: i32,
+) {
+    let acc_lsb = 2f64.powi(-(frac + guard));
+    for k in SLOPES {
+        let c = T::coef(k, 0.0).unwrap();
+        for x in xs.clone() {
+            assert_eq!(T::from_acc(T::to_acc(x)), x);
+            let base = T::to_acc(T::ONE.half());
+            let got = T::from_acc(T::acc_mul_add(base, x, &c)).to_f64();
+            let want = 0.5 + x.to_f64() * k;
+            if (x.to_f64() * k).abs() >= T::max_f64() {
+                continue; // the product itself leaves the accumulator's range
+            }
+            let tol = 0.5 * 2f64.powi(-frac)
+                + acc_lsb
+                + (x.to_f64() * k).abs() * 2f64.powi(1 - mant_bits);
+            if want.abs() < T::max_f64() {
+                assert!((got - want).abs() <= tol, "{x:?} * {k}: {got} vs {want}");
+            }
+        }
+    }
+    // Many increments below an LSB add up: 10,000 × LSB/100 = 100 LSB.
+    let lsb = 2f64.powi(-frac);
+    let c = T::coef(0.01, 0.0).unwrap();
+    let mut a = T::to_acc(T::ZERO);
+    let step = T::from_f64(lsb);
+    for _ in 0..10_000 {
+        a = T::acc_mul_add(a, step, &c);
+    }
+    let got = T::from_acc(a).to_f64() / lsb;
+    assert!((got - 100.0).abs() <= 1.0, "{got} LSB");
+}
+
+fn all_i16<T: Scalar>(from: fn(i16) -> T) -> impl Iterator<Item = T> + Clone {
+    (i16::MIN..=i16::MAX).map(from)
+}
+fn sweep_i32<T: Scalar>(from: fn(i32) -> T) -> impl Iterator<Item = T> + Clone {
+    (0..20_000)
+        .map(move |i: i32| from(i.wrapping_mul(214_748).wrapping_add(i32::MIN)))
+        .chain([from(i32::MIN), from(i32::MAX), from(0), from(1), from(-1)])
+}
+
+#[test]
+fn coefficient_products() {
+    coef_products(all_i16(I4F12::from_bits), 12, 15);
+    coef_products(all_i16(I6F10::from_bits), 10, 15);
+    coef_products(sweep_i32(I16F16::from_bits), 16, 31);
+    coef_products(sweep_i32(I8F24::from_bits), 24, 31);
+    coef_products(sweep_i32(I4F28::from_bits), 28, 31);
+}
+
+#[test]
+fn accumulator_products() {
+    accumulators(all_i16(I4F12::from_bits), 12, 16, 15);
+    accumulators(all_i16(I6F10::from_bits), 10, 16, 15);
+    accumulators(sweep_i32(I16F16::from_bits), 16, 32, 31);
+    accumulators(sweep_i32(I8F24::from_bits), 24, 32, 31);
+    accumulators(sweep_i32(I4F28::from_bits), 28, 32, 31);
+}
+
+/// normalize3 and normalize2: unit length within 2 LSB and the direction kept,
+/// for vectors across the whole range, including the largest and the smallest.
+fn normalization<T: Scalar>(frac: i32) {
+    let lsb = 2f64.powi(-frac);
+    let max = T::max_f64();
+    let mut n = 0;
+    for &scale in &[lsb, 3.0 * lsb, 0.01, 0.7, 1.0, 3.0, max / 2.0, max] {
+        for i in 0..200 {
+            let t = i as f64 * 0.7;
+            let v =
+                [t.cos(), (1.3 * t).sin(), (0.3 * t).cos() * 0.5].map(|c| T::from_f64(c * scale));
+            let vf = v.map(T::to_f64);
+            let Some((u, norm)) = T::normalize3(v) else {
+                assert!(vf == [0.0; 3], "{vf:?}");
+                continue;
+            };
+            let uf = u.map(T::to_f64);
+            let len = (uf[0] * uf[0] + uf[1] * uf[1] + uf[2] * uf[2]).sqrt();
+            assert!((len - 1.0).abs() <= 2.0 * lsb, "{vf:?}: |u| = {len}");
+            let nf = (vf[0] * vf[0] + vf[1] * vf[1] + vf[2] * vf[2]).sqrt();
+            // Direction: each component within 2 LSB plus the input's own rounding.
+            let rel_in = 0.5 * lsb / nf;
+            for k in 0..3 {
+                assert!(
+                    (uf[k] - vf[k] / nf).abs() <= 2.0 * lsb + 2.0 * rel_in,
+                    "{vf:?}"
+                );
+            }
+            let sat = nf >= max;
+            assert!(
+                sat || (norm.to_f64() - nf).abs() <= 2.0 * lsb + 4.0 * lsb * nf,
+                "{} vs {nf}",
+                norm.to_f64()
+            );
+            n += 1;
+        }
+    }
+    assert!(n > 1000);
+    assert!(T::normalize3([T::ZERO; 3]).is_none());
+    assert!(T::normalize2(T::ZERO, T::ZERO).is_none());
+}
+
+#[test]
+fn normalization_is_unit_and_keeps_direction() {
+    normalization::<I4F12>(12);
+    normalization::<I6F10>(10);
+    normalization::<I16F16>(16);
+    normalization::<I8F24>(24);
+    normalization::<I4F28>(28);
+}
+
+#[test]
+fn float_normalization_survives_extremes() {
+    for v in [
+        [f32::MAX, f32::MAX, 1.0],
+        [1e-40, 0.0, -1e-40],
+        [f32::MIN_POSITIVE, 0.0, 0.0],
+    ] {
+        let (u, _) = f32::normalize3(v).unwrap();
+        let len = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+        assert!((len - 1.0).abs() < 4.0 * f32::EPSILON, "{v:?}");
+    }
+    assert!(f64::normalize3([f64::NAN, 0.0, 1.0]).is_none());
+    assert!(f64::normalize3([f64::INFINITY, 0.0, 1.0]).is_none());
+    assert!(f64::normalize2(f64::NAN, 1.0).is_none());
+}
+
+#[test]
+fn from_f64_rounds_and_saturates() {
+    assert_eq!(I4F12::from_f64(100.0), I4F12::MAX);
+    assert_eq!(I4F12::from_f64(-100.0), I4F12::MIN);
+    assert_eq!(I4F12::from_f64(f64::NAN), I4F12::ZERO);
+    assert_eq!(I4F12::from_f64(f64::INFINITY), I4F12::MAX);
+    assert_eq!(I16F16::from_f64(1.0 / 131072.0 * 1.01).to_bits(), 1);
+    assert_eq!(I16F16::from_f64(-1.0 / 131072.0 * 1.01).to_bits(), -1);
+}
