@@ -230,7 +230,8 @@ fn main() {
             .min_by(|a, b| mean(&a.1).total_cmp(&mean(&b.1)))
             .unwrap()
     };
-    let steps: [(&str, &dyn Fn(&Setting) -> bool); 4] = [
+    type Pick<'a> = (&'a str, &'a dyn Fn(&Setting) -> bool);
+    let steps: [Pick; 4] = [
         ("rotation + time constant", &|s| {
             s.lpf.is_none() && s.gate.is_none() && !s.bias
         }),

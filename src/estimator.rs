@@ -279,12 +279,19 @@ struct Derived<T: Scalar> {
     still_steps: u32,
 }
 
-/// The estimator state: `Rest(n−1)`, the previous rates (trapezoid rule), the
-/// gyro bias, the filtered accelerometer and the rest detector.
+/// The estimator: its settings, the constants for the current time step and
+/// the state.
 #[derive(Clone, Copy, Debug)]
 pub struct Estimator<T: Scalar> {
     params: Params<T>,
     derived: Option<Derived<T>>,
+    state: State<T>,
+}
+
+/// The state: `Rest(n−1)`, the previous rates (trapezoid rule), the gyro bias,
+/// the filtered accelerometer and the rest detector.
+#[derive(Clone, Copy, Debug)]
+struct State<T: Scalar> {
     rest: [T; 3],
     /// `Rest` with guard bits (rotation mode).
     rest_acc: [T::Acc; 3],
@@ -361,14 +368,16 @@ impl<T: Scalar> Estimator<T> {
                     .map(|f| T::from_f64(libm::ldexp(1.0, -((f / 4 + 2) as i32)))),
             },
             derived: None,
-            rest: [T::ZERO, T::ZERO, T::ONE],
-            rest_acc: [T::ZERO, T::ZERO, T::ONE].map(T::to_acc),
-            prev_gyro: [T::ZERO; 3],
-            bias: [T::ZERO; 3].map(T::to_acc),
-            acc_lpf: [T::ZERO; 3].map(T::to_acc),
-            steps: 0,
-            still_steps: 0,
-            initialized: false,
+            state: State {
+                rest: [T::ZERO, T::ZERO, T::ONE],
+                rest_acc: [T::ZERO, T::ZERO, T::ONE].map(T::to_acc),
+                prev_gyro: [T::ZERO; 3],
+                bias: [T::ZERO; 3].map(T::to_acc),
+                acc_lpf: [T::ZERO; 3].map(T::to_acc),
+                steps: 0,
+                still_steps: 0,
+                initialized: false,
+            },
         };
         // Check once that the weights are representable at a typical step.
         est.derive(0.01).ok_or(ConfigError::NotRepresentable)?;
@@ -408,32 +417,28 @@ impl<T: Scalar> Estimator<T> {
         })
     }
 
-    /// The constants for `dt`, recomputed (in floating point) only when the
-    /// step differs from the last one.
-    fn derived_for(&mut self, dt: &TimeStep<T>) -> Option<Derived<T>> {
-        match self.derived {
-            Some(d) if d.dt == dt.coef => Some(d),
-            _ => {
-                self.derived = self.derive(dt.seconds);
-                self.derived
-            }
+    /// Makes the constants follow `dt`, recomputing them (in floating point)
+    /// only when the step differs from the last one.
+    fn refresh_derived(&mut self, dt: &TimeStep<T>) {
+        if self.derived.as_ref().is_none_or(|d| d.dt != dt.coef) {
+            self.derived = self.derive(dt.seconds);
         }
     }
 
     /// The current gyro bias estimate, rad/s (zero without bias estimation).
     pub fn gyro_bias(&self) -> [T; 3] {
-        self.bias.map(T::from_acc)
+        self.state.bias.map(T::from_acc)
     }
 
     /// `Rest`: the current unit "up" vector in the sensor frame (`[0, 0, 1]`
     /// before initialization).
     pub fn rest(&self) -> [T; 3] {
-        self.rest
+        self.state.rest
     }
 
     /// Whether a valid accelerometer sample has initialized the state.
     pub fn is_initialized(&self) -> bool {
-        self.initialized
+        self.state.initialized
     }
 
     /// Sets `Rest` to `v / |v|` and marks the state initialized; the previous
@@ -443,10 +448,10 @@ impl<T: Scalar> Estimator<T> {
     pub fn set_state(&mut self, v: [T; 3], prev_gyro: [T; 3]) -> bool {
         match T::normalize3(v) {
             Some((unit, _)) if prev_gyro.iter().all(|r| r.is_finite()) => {
-                self.set_rest(unit);
-                self.prev_gyro = prev_gyro;
-                self.acc_lpf = unit.map(T::to_acc);
-                self.initialized = true;
+                self.state.set_rest(unit);
+                self.state.prev_gyro = prev_gyro;
+                self.state.acc_lpf = unit.map(T::to_acc);
+                self.state.initialized = true;
                 true
             }
             _ => false,
@@ -456,13 +461,13 @@ impl<T: Scalar> Estimator<T> {
     /// The inclination of `Rest` to each axis, `[Axr, Ayr, Azr]` in radians
     /// (`acos` of the direction cosines).
     pub fn inclination(&self) -> [T; 3] {
-        self.rest.map(acos)
+        self.state.rest.map(acos)
     }
 
     /// The projection angles `[Axz, Ayz]` of `Rest`, radians:
     /// `atan2(RxEst, RzEst)` and `atan2(RyEst, RzEst)`.
     pub fn projection_angles(&self) -> [T; 2] {
-        let [x, y, z] = self.rest;
+        let [x, y, z] = self.state.rest;
         [T::atan2(x, z), T::atan2(y, z)]
     }
 
@@ -500,32 +505,34 @@ impl<T: Scalar> Estimator<T> {
         let acc = T::normalize3(accel);
         let gyro_ok = gyro.iter().all(|g| g.is_finite());
         let mut out = Output {
-            rest: self.rest,
+            rest: self.state.rest,
             accel_norm: acc.map_or(T::ZERO, |(_, n)| n),
             fallback: false,
             accel_rejected: acc.is_none(),
             accel_gated: false,
             gyro_rejected: !gyro_ok,
-            initialized: self.initialized,
+            initialized: self.state.initialized,
         };
-        let Some(d) = self.derived_for(dt) else {
+        self.refresh_derived(dt);
+        let Some(d) = self.derived.as_ref() else {
             return out; // unreachable: new() checked the constants can be built
         };
         let gyro = if gyro_ok {
-            self.track_bias(gyro, acc.map(|(_, n)| n), &d);
+            self.state
+                .track_bias(&self.params, gyro, acc.map(|(_, n)| n), d);
             sub3(gyro, self.gyro_bias())
         } else {
             gyro
         };
-        self.steps = self.steps.saturating_add(1);
+        self.state.steps = self.state.steps.saturating_add(1);
 
-        if !self.initialized {
+        if !self.state.initialized {
             if let Some((unit, _)) = acc {
-                self.set_rest(unit);
-                self.acc_lpf = accel.map(T::to_acc);
-                self.initialized = true;
+                self.state.set_rest(unit);
+                self.state.acc_lpf = accel.map(T::to_acc);
+                self.state.initialized = true;
                 if gyro_ok {
-                    self.prev_gyro = gyro;
+                    self.state.prev_gyro = gyro;
                 }
                 out.rest = unit;
                 out.initialized = true;
@@ -535,12 +542,12 @@ impl<T: Scalar> Estimator<T> {
 
         // The rates of this step (trapezoid: the mean of this and the previous).
         let rates = if self.params.trapezoid && gyro_ok {
-            [0, 1, 2].map(|i| gyro[i].half().add_s(self.prev_gyro[i].half()))
+            [0, 1, 2].map(|i| gyro[i].half().add_s(self.state.prev_gyro[i].half()))
         } else {
             gyro
         };
         if gyro_ok {
-            self.prev_gyro = gyro;
+            self.state.prev_gyro = gyro;
         }
 
         // The accelerometer's vote: the sample, unless gated out, or its low-pass
@@ -552,7 +559,7 @@ impl<T: Scalar> Estimator<T> {
         out.accel_gated = gated;
         let usable = acc.is_some() && !gated;
         let vote = if self.params.accel_lpf_s.is_some() {
-            let mut lpf = self.acc_lpf;
+            let mut lpf = self.state.acc_lpf;
             if gyro_ok {
                 lpf = turn(lpf, rates, &d.dt, &d.two_dt, &d.dt);
             }
@@ -560,7 +567,7 @@ impl<T: Scalar> Estimator<T> {
                 let now = lpf.map(T::from_acc);
                 lpf = [0, 1, 2].map(|i| T::acc_mul_add(lpf[i], accel[i].sub_s(now[i]), &d.lpf));
             }
-            self.acc_lpf = lpf;
+            self.state.acc_lpf = lpf;
             T::normalize3(lpf.map(T::from_acc))
                 .map(|(u, _)| u)
                 .filter(|_| usable)
@@ -570,7 +577,7 @@ impl<T: Scalar> Estimator<T> {
 
         if !gyro_ok {
             // Rgyro = Rest(n-1): the average moves Rest toward the vote alone.
-            self.blend(vote, self.rest, &d);
+            self.state.blend(vote, self.state.rest, d);
         } else {
             match self.params.mode {
                 Mode::Article => {
@@ -578,101 +585,16 @@ impl<T: Scalar> Estimator<T> {
                         Some(r) => r,
                         None => {
                             out.fallback = true;
-                            self.rest
+                            self.state.rest
                         }
                     };
-                    self.blend(vote, rgyro, &d);
+                    self.state.blend(vote, rgyro, d);
                 }
-                Mode::Rotation => self.rotation_step(vote, rates, &d),
+                Mode::Rotation => self.state.rotation_step(&self.params, vote, rates, d),
             }
         }
-        out.rest = self.rest;
+        out.rest = self.state.rest;
         out
-    }
-
-    /// Sets `Rest` (a unit vector) and its accumulator.
-    fn set_rest(&mut self, unit: [T; 3]) {
-        self.rest = unit;
-        self.rest_acc = unit.map(T::to_acc);
-    }
-
-    /// Steps 6–7: `Rest(n) = (Racc + Rgyro·wGyro) / (1 + wGyro)`, normalized.
-    fn blend(&mut self, vote: Option<[T; 3]>, rgyro: [T; 3], d: &Derived<T>) {
-        let mixed = match vote {
-            Some(a) => [0, 1, 2].map(|i| {
-                a[i].mul_add_coef(&d.w_acc)
-                    .add_s(rgyro[i].mul_add_coef(&d.w_gyr))
-            }),
-            None => rgyro,
-        };
-        if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
-            self.set_rest(unit);
-        }
-    }
-
-    /// The rotation mode's step, in the accumulator's precision:
-    /// `Rest(n) = normalize(wa·Racc + wg·Rgyro)` with `Rgyro = R + R×d + ½(R×d)×d`,
-    /// the turn of `R` by `d = ω·T` to second order (a third-order term was
-    /// measured to change nothing on BROAD), which to first order in the weights
-    /// is `R + wg·(Rgyro − R) + wa·(Racc − R)`. The first-order turn and the
-    /// correction are added to the accumulator (so increments below an LSB are
-    /// kept); the length is then pulled back to 1 by a Newton step,
-    /// `R ← R − R·(|R|² − 1)/2`, and the output is normalized exactly.
-    fn rotation_step(&mut self, vote: Option<[T; 3]>, rates: [T; 3], d: &Derived<T>) {
-        let r = self.rest;
-        let mut acc = turn(self.rest_acc, rates, &d.dt, &d.two_dt_w_gyr, &d.dt_w_gyr);
-        if let Some(a) = vote {
-            for i in 0..3 {
-                acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
-            }
-        }
-        // Back to unit length. Near 1 (the usual case), two Newton steps on the
-        // accumulator, R ← R − R·(|R|² − 1)/2, which leave |R| − 1 below an LSB;
-        // otherwise (and always for floats) an exact normalization.
-        let mut now = acc.map(T::from_acc);
-        let mut len_err = dot(now, now).sub_s(T::ONE);
-        match self.params.newton_limit {
-            Some(limit) if len_err.abs_s() <= limit => {
-                for _ in 0..2 {
-                    for i in 0..3 {
-                        acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
-                    }
-                    now = acc.map(T::from_acc);
-                    len_err = dot(now, now).sub_s(T::ONE);
-                }
-                self.rest = now;
-                self.rest_acc = acc;
-            }
-            _ => match T::normalize3(now) {
-                Some((unit, _)) => self.set_rest(unit),
-                None => self.rest_acc = self.rest.map(T::to_acc),
-            },
-        }
-    }
-
-    /// The rest detector and the bias update, on a valid gyro reading.
-    fn track_bias(&mut self, gyro: [T; 3], accel_norm: Option<T>, d: &Derived<T>) {
-        let Some(b) = &self.params.bias else {
-            return;
-        };
-        let dev = sub3(gyro, self.gyro_bias());
-        let still = dev.iter().all(|x| x.abs_s() < b.still_rate)
-            && accel_norm.is_some_and(|n| n.sub_s(T::ONE).abs_s() < b.still_accel);
-        self.still_steps = if still {
-            self.still_steps.saturating_add(1)
-        } else {
-            0
-        };
-        let step = if self.steps < d.startup_steps {
-            &d.bias_startup
-        } else if b.config.online_tau_s.is_some() && self.still_steps >= d.still_steps {
-            &d.bias_online
-        } else {
-            return;
-        };
-        if still {
-            self.bias = [0, 1, 2].map(|i| T::acc_mul_add(self.bias[i], dev[i], step));
-        }
     }
 
     /// The article's steps 1–4 from the current state: `Rgyro`, the estimate of
@@ -680,7 +602,7 @@ impl<T: Scalar> Estimator<T> {
     /// already mapped and averaged), or `None` when the fallback applies
     /// (`|RzEst(n−1)|`, or `|cos|` of an integrated angle, below the threshold).
     pub fn rgyro(&self, rates: [T; 2], dt: &TimeStep<T>) -> Option<[T; 3]> {
-        let [rx, ry, rz] = self.rest;
+        let [rx, ry, rz] = self.state.rest;
         let thr = self.params.rz_threshold;
         if rz.abs_s() < thr {
             return None;
@@ -715,6 +637,99 @@ impl<T: Scalar> Estimator<T> {
         let radicand = T::ONE.sub_s(gx.mul_s(gx)).sub_s(gy.mul_s(gy));
         let gz = with_sign(radicand.sqrt(), rz);
         Some([gx, gy, gz])
+    }
+}
+
+impl<T: Scalar> State<T> {
+    /// Sets `Rest` (a unit vector) and its accumulator.
+    fn set_rest(&mut self, unit: [T; 3]) {
+        self.rest = unit;
+        self.rest_acc = unit.map(T::to_acc);
+    }
+
+    /// Steps 6–7: `Rest(n) = (Racc + Rgyro·wGyro) / (1 + wGyro)`, normalized.
+    fn blend(&mut self, vote: Option<[T; 3]>, rgyro: [T; 3], d: &Derived<T>) {
+        let mixed = match vote {
+            Some(a) => [0, 1, 2].map(|i| {
+                a[i].mul_add_coef(&d.w_acc)
+                    .add_s(rgyro[i].mul_add_coef(&d.w_gyr))
+            }),
+            None => rgyro,
+        };
+        if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
+            self.set_rest(unit);
+        }
+    }
+
+    /// The rotation mode's step, in the accumulator's precision:
+    /// `Rest(n) = normalize(wa·Racc + wg·Rgyro)` with `Rgyro = R + R×d + ½(R×d)×d`,
+    /// the turn of `R` by `d = ω·T` to second order (a third-order term was
+    /// measured to change nothing on BROAD), which to first order in the weights
+    /// is `R + wg·(Rgyro − R) + wa·(Racc − R)`. The first-order turn and the
+    /// correction are added to the accumulator (so increments below an LSB are
+    /// kept); the length is then pulled back to 1 by a Newton step,
+    /// `R ← R − R·(|R|² − 1)/2`, and the output is normalized exactly.
+    fn rotation_step(
+        &mut self,
+        p: &Params<T>,
+        vote: Option<[T; 3]>,
+        rates: [T; 3],
+        d: &Derived<T>,
+    ) {
+        let r = self.rest;
+        let mut acc = turn(self.rest_acc, rates, &d.dt, &d.two_dt_w_gyr, &d.dt_w_gyr);
+        if let Some(a) = vote {
+            for i in 0..3 {
+                acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
+            }
+        }
+        // Back to unit length. Near 1 (the usual case), two Newton steps on the
+        // accumulator, R ← R − R·(|R|² − 1)/2, which leave |R| − 1 below an LSB;
+        // otherwise (and always for floats) an exact normalization.
+        let mut now = acc.map(T::from_acc);
+        let mut len_err = dot(now, now).sub_s(T::ONE);
+        match p.newton_limit {
+            Some(limit) if len_err.abs_s() <= limit => {
+                for _ in 0..2 {
+                    for i in 0..3 {
+                        acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
+                    }
+                    now = acc.map(T::from_acc);
+                    len_err = dot(now, now).sub_s(T::ONE);
+                }
+                self.rest = now;
+                self.rest_acc = acc;
+            }
+            _ => match T::normalize3(now) {
+                Some((unit, _)) => self.set_rest(unit),
+                None => self.rest_acc = self.rest.map(T::to_acc),
+            },
+        }
+    }
+
+    /// The rest detector and the bias update, on a valid gyro reading.
+    fn track_bias(&mut self, p: &Params<T>, gyro: [T; 3], accel_norm: Option<T>, d: &Derived<T>) {
+        let Some(b) = &p.bias else {
+            return;
+        };
+        let dev = sub3(gyro, self.bias.map(T::from_acc));
+        let still = dev.iter().all(|x| x.abs_s() < b.still_rate)
+            && accel_norm.is_some_and(|n| n.sub_s(T::ONE).abs_s() < b.still_accel);
+        self.still_steps = if still {
+            self.still_steps.saturating_add(1)
+        } else {
+            0
+        };
+        let step = if self.steps < d.startup_steps {
+            &d.bias_startup
+        } else if b.config.online_tau_s.is_some() && self.still_steps >= d.still_steps {
+            &d.bias_online
+        } else {
+            return;
+        };
+        if still {
+            self.bias = [0, 1, 2].map(|i| T::acc_mul_add(self.bias[i], dev[i], step));
+        }
     }
 }
 

@@ -99,7 +99,10 @@ fn library_f64_equals_the_article_evaluated_literally() {
         };
         for i in 0..40 {
             for j in 0..40 {
-                let rest = unit(0.05 + 3.0 * i as f64 / 40.0, 6.283 * j as f64 / 40.0);
+                let rest = unit(
+                    0.05 + 3.0 * i as f64 / 40.0,
+                    std::f64::consts::TAU * j as f64 / 40.0,
+                );
                 let acc = unit(0.1 + 2.9 * j as f64 / 40.0, 1.0 + i as f64);
                 let rates = [(i as f64 - 20.0) * 0.7, (j as f64 - 17.0) * 0.9];
                 let mut est = Estimator::<f64>::new(&cfg).unwrap();
@@ -121,8 +124,8 @@ fn library_f64_equals_the_article_evaluated_literally() {
                     }
                     compared += 1;
                 }
-                for k in 0..3 {
-                    worst = worst.max((out.rest[k] - lit_rest[k]).abs());
+                for (x, y) in out.rest.iter().zip(lit_rest) {
+                    worst = worst.max((x - y).abs());
                 }
             }
         }
