@@ -1,7 +1,7 @@
 //! Shared helpers for the `qmath` tests (included by `tests/qmath_*.rs` with `#[path]`;
 //! compiled on its own it holds no test).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-#![allow(dead_code)]
+#![allow(dead_code, missing_docs)]
 
 use inclino::qmath::bounds::ErrorBound;
 
