@@ -31,6 +31,8 @@ fn precision_color(p: Precision) -> RGBColor {
         Precision::I16F16 => RGBColor(44, 160, 44),
         Precision::I4F28 => RGBColor(255, 127, 14),
         Precision::I4F12 => RGBColor(214, 39, 40),
+        Precision::I8F24 => RGBColor(0, 90, 0),
+        Precision::I6F10 => RGBColor(120, 0, 120),
     }
 }
 
@@ -67,7 +69,17 @@ pub fn error_over_time(o: &Outcome, rec: usize, path: &Path) -> PlotResult {
     for r in o.results.iter().filter(|r| r.job.rec == rec) {
         let Some(s) = &r.series else { continue };
         let (label, color) = match r.job.method {
-            Method::Inclino(p, _) => (format!("inclino {}", p.name()), precision_color(p)),
+            // The article's method in f64 only (its other precisions are in the deviation
+            // plot); the tuned rotation mode in every precision.
+            Method::Inclino(p, v) if v.is_article_mode() && p != Precision::F64 => continue,
+            Method::Inclino(_, v) if v.is_article_mode() => (
+                "inclino f64 article (wGyro 10)".to_string(),
+                RGBColor(120, 120, 0),
+            ),
+            Method::Inclino(p, _) => (
+                format!("inclino {} Config::rotation()", p.name()),
+                precision_color(p),
+            ),
             Method::Peer(peer) => (
                 format!("{} {}", peer.name(), peer.options()),
                 peer_color(&peer),
@@ -129,21 +141,61 @@ fn trials(o: &Outcome) -> Vec<String> {
     v
 }
 
+/// One line of a precision plot: solid with dots (article) or thin with triangles (rotation).
+fn draw_line<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    label: &str,
+    k: usize,
+    rot: bool,
+    pts: &[(f64, f64)],
+) -> PlotResult
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let c = PALETTE[k % PALETTE.len()];
+    let width = if rot { 1 } else { 2 };
+    let s = chart
+        .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(width)))
+        .map_err(e)?
+        .label(label.to_string());
+    if rot {
+        s.legend(move |(x, y)| TriangleMarker::new((x + 9, y), 4, c.filled()));
+        chart
+            .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 4, c.filled())))
+            .map_err(e)?;
+    } else {
+        s.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
 /// RMSE over moving rows (linear axis) or deviation from f64 (log axis) against precision,
-/// one line per recording, article configuration.
+/// one line per recording and method (the article's configuration, `Config::rotation()`).
 pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResult {
     let precisions: Vec<Precision> = if deviation {
         Precision::ALL[1..].to_vec()
     } else {
         Precision::ALL.to_vec()
     };
-    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for t in trials(o) {
+    // (label, colour index, rotation mode?, points)
+    let mut lines: Vec<(String, usize, bool, Vec<(f64, f64)>)> = Vec::new();
+    let trials_methods = trials(o).into_iter().enumerate().flat_map(|(k, t)| {
+        [
+            (k, t.clone(), Variant::article(), false),
+            (k, t.clone(), Variant::rotation_tuned(), true),
+        ]
+    });
+    for (k, t, v, rot) in trials_methods {
         let pts: Vec<(f64, f64)> = precisions
             .iter()
             .enumerate()
             .filter_map(|(i, &p)| {
-                let l = find(&o.lines, &t, &Method::Inclino(p, Variant::ARTICLE))?;
+                let l = find(&o.lines, &t, &Method::Inclino(p, v))?;
                 let st = l.stats.as_ref().ok()?;
                 let v = if deviation {
                     st.dev?.rms()
@@ -154,10 +206,15 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             })
             .collect();
         if !pts.is_empty() {
-            lines.push((t, pts));
+            let label = if rot {
+                format!("{t} Config::rotation()")
+            } else {
+                format!("{t} article")
+            };
+            lines.push((label, k, rot, pts));
         }
     }
-    let root = SVGBackend::new(path, (900, 520)).into_drawing_area();
+    let root = SVGBackend::new(path, (1000, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
     let names: Vec<&'static str> = precisions.iter().map(|p| p.name()).collect();
     let xr = -0.3..(precisions.len() as f64 - 0.7);
@@ -175,12 +232,12 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
     b.margin(12).x_label_area_size(40).y_label_area_size(65);
     if deviation {
         b.caption(
-            "Deviation from the f64 run, RMS (article configuration)",
+            "Deviation from the f64 run, RMS (article: solid; Config::rotation(): thin, triangles)",
             ("sans-serif", 18),
         );
         let (lo, hi) = lines
             .iter()
-            .flat_map(|l| l.1.iter())
+            .flat_map(|l| l.3.iter())
             .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, v)| {
                 (if v > 0.0 { lo.min(v) } else { lo }, hi.max(v))
             });
@@ -194,17 +251,9 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             .y_desc("deviation from f64, RMS (deg, log)")
             .draw()
             .map_err(e)?;
-        for (i, (t, pts)) in lines.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
+        for (t, k, rot, pts) in &lines {
             let pts: Vec<(f64, f64)> = pts.iter().map(|&(x, v)| (x, v.max(lo))).collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                .map_err(e)?
-                .label(t.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(e)?;
+            draw_line(&mut chart, t, *k, *rot, &pts)?;
         }
         chart
             .configure_series_labels()
@@ -215,12 +264,12 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             .map_err(e)?;
     } else {
         b.caption(
-            "Inclination RMSE over moving rows against precision (article configuration)",
+            "RMSE over moving rows against precision (article: solid; Config::rotation(): thin, triangles)",
             ("sans-serif", 18),
         );
         let hi = lines
             .iter()
-            .flat_map(|l| l.1.iter())
+            .flat_map(|l| l.3.iter())
             .fold(1.0f64, |m, &(_, v)| m.max(v))
             * 1.45;
         let mut chart = b.build_cartesian_2d(xr, 0.0..hi).map_err(e)?;
@@ -231,16 +280,8 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             .y_desc("RMSE moving (deg)")
             .draw()
             .map_err(e)?;
-        for (i, (t, pts)) in lines.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                .map_err(e)?
-                .label(t.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c));
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
-                .map_err(e)?;
+        for (t, k, rot, pts) in &lines {
+            draw_line(&mut chart, t, *k, *rot, pts)?;
         }
         chart
             .configure_series_labels()
@@ -263,7 +304,7 @@ pub fn wgyro_sweep(o: &Outcome, path: &Path) -> PlotResult {
                 let l = find(
                     &o.lines,
                     &t,
-                    &Method::Inclino(Precision::F64, Variant::ARTICLE.with_w(w)),
+                    &Method::Inclino(Precision::F64, Variant::article().with_w(w)),
                 )?;
                 let v = l.stats.as_ref().ok()?.moving.rms();
                 v.is_finite().then_some((w, v))

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::data::Recording;
 use crate::metrics::RunStats;
-use crate::study::{form_name, JobResult, Method, Precision, Variant, W_SWEEP};
+use crate::study::{JobResult, Method, Precision, Variant, TAU_SWEEP, W_SWEEP};
 use inclino::Form;
 
 /// The header of `results.csv` (fixed by issue 5).
@@ -272,12 +272,22 @@ fn precisions_in(o: &Outcome) -> Vec<Precision> {
         .collect()
 }
 
+/// The headline configurations: the article's method in both forms, and the rotation mode
+/// as `Config::rotation()` tunes it.
+fn headline_variants() -> [Variant; 3] {
+    [
+        Variant::article(),
+        Variant::article().with_form(Form::CotSec),
+        Variant::rotation_tuned(),
+    ]
+}
+
 fn article_table(o: &Outcome, trial: &str) -> Vec<Vec<String>> {
     let mut rows = Vec::new();
-    for form in [Form::SinTan, Form::CotSec] {
+    for v in headline_variants() {
         for p in precisions_in(o) {
-            let m = Method::Inclino(p, Variant::ARTICLE.with_form(form));
-            let mut r = vec![p.name().to_string(), form_name(form).to_string()];
+            let m = Method::Inclino(p, v);
+            let mut r = vec![p.name().to_string(), v.form_label().to_string()];
             r.extend(metric_cells(find(&o.lines, trial, &m)));
             rows.push(r);
         }
@@ -300,9 +310,33 @@ fn peer_table(o: &Outcome, trial: &str) -> Vec<Vec<String>> {
 
 /// Best weight of the sweep for a precision and trial: (w, RMSE moving).
 pub fn best_w(lines: &[Line], trial: &str, p: Precision) -> Option<(f64, f64)> {
+    best_of(
+        lines,
+        trial,
+        p,
+        W_SWEEP.map(|w| (w, Variant::article().with_w(w))),
+    )
+}
+
+/// Best time constant of the rotation-mode sweep: (τ in s, RMSE moving).
+pub fn best_tau(lines: &[Line], trial: &str, p: Precision) -> Option<(f64, f64)> {
+    best_of(
+        lines,
+        trial,
+        p,
+        TAU_SWEEP.map(|t| (t, crate::study::rotation_plain().with_tau(t))),
+    )
+}
+
+fn best_of<const N: usize>(
+    lines: &[Line],
+    trial: &str,
+    p: Precision,
+    sweep: [(f64, Variant); N],
+) -> Option<(f64, f64)> {
     let mut best: Option<(f64, f64)> = None;
-    for w in W_SWEEP {
-        let m = Method::Inclino(p, Variant::ARTICLE.with_w(w));
+    for (w, v) in sweep {
+        let m = Method::Inclino(p, v);
         if let Some(Line { stats: Ok(st), .. }) = find(lines, trial, &m) {
             let e = st.moving.rms();
             if e.is_finite() && best.is_none_or(|(_, b)| e < b) {
@@ -340,9 +374,7 @@ pub fn stdout_table(o: &Outcome, full: bool) -> String {
     );
     let show = |l: &Line| -> bool {
         full || match l.method {
-            Method::Inclino(_, v) => {
-                v == Variant::ARTICLE || v == Variant::ARTICLE.with_form(Form::CotSec)
-            }
+            Method::Inclino(_, v) => headline_variants().contains(&v),
             Method::Peer(p) => matches!(
                 p,
                 crate::peers::Peer::Madgwick { beta: 0.1 }
@@ -432,13 +464,19 @@ fn cost_rows(o: &Outcome, trial: &str) -> (Vec<Vec<String>>, usize) {
     for c in &o.cost.rows {
         let mode = c[2].as_str();
         let precision = c[1].split('+').next().and_then(Precision::parse);
-        let method = if mode.eq_ignore_ascii_case("SinTan") || mode.eq_ignore_ascii_case("CotSec") {
-            let form = if mode.eq_ignore_ascii_case("CotSec") {
-                Form::CotSec
-            } else {
-                Form::SinTan
-            };
-            precision.map(|p| Method::Inclino(p, Variant::ARTICLE.with_form(form)))
+        let variant = if mode.contains("Config::rotation()") {
+            Some(Variant::rotation_tuned())
+        } else if mode.eq_ignore_ascii_case("rotation") {
+            Some(crate::study::rotation_plain())
+        } else if mode.contains("CotSec") {
+            Some(Variant::article().with_form(Form::CotSec))
+        } else if mode.contains("SinTan") {
+            Some(Variant::article())
+        } else {
+            None
+        };
+        let method = if let Some(v) = variant {
+            precision.map(|p| Method::Inclino(p, v))
         } else if mode.contains("Madgwick") {
             Some(Method::Peer(crate::peers::Peer::Madgwick { beta: 0.1 }))
         } else if mode.contains("Mahony") {
@@ -482,6 +520,11 @@ fn summary(s: &mut String, o: &Outcome) {
         tr.first().cloned().unwrap_or_default()
     };
     let _ = writeln!(s, "## Summary ({t})\n");
+    let _ = writeln!(
+        s,
+        "`Config::rotation()` was tuned on these same five BROAD trials (docs/BEYOND.md), so \
+         its numbers here are in-sample; so are the best values of the sweeps.\n"
+    );
     let dt = dt_of(o, &t).unwrap_or(f64::NAN);
     let mut rows = Vec::new();
     let mut push = |name: String, params: String, l: Option<&Line>| {
@@ -494,11 +537,11 @@ fn summary(s: &mut String, o: &Outcome) {
     for p in precisions_in(o) {
         push(
             format!("inclino {}", p.name()),
-            format!("{} (article)", Variant::ARTICLE.options()),
-            find(&o.lines, &t, &Method::Inclino(p, Variant::ARTICLE)),
+            format!("{} (article)", Variant::article().options()),
+            find(&o.lines, &t, &Method::Inclino(p, Variant::article())),
         );
         if let Some((w, _)) = best_w(&o.lines, &t, p) {
-            let v = Variant::ARTICLE.with_w(w);
+            let v = Variant::article().with_w(w);
             push(
                 format!("inclino {}", p.name()),
                 format!(
@@ -509,6 +552,28 @@ fn summary(s: &mut String, o: &Outcome) {
                 find(&o.lines, &t, &Method::Inclino(p, v)),
             );
         }
+    }
+    for p in precisions_in(o) {
+        let r = crate::study::rotation_plain();
+        push(
+            format!("inclino {}", p.name()),
+            format!("mode=rotation {}", r.options()),
+            find(&o.lines, &t, &Method::Inclino(p, r)),
+        );
+        if let Some((tau, _)) = best_tau(&o.lines, &t, p) {
+            let v = r.with_tau(tau);
+            push(
+                format!("inclino {}", p.name()),
+                format!("mode=rotation {} (best of the τ sweep)", v.options()),
+                find(&o.lines, &t, &Method::Inclino(p, v)),
+            );
+        }
+        let v = Variant::rotation_tuned();
+        push(
+            format!("inclino {}", p.name()),
+            format!("mode=rotation {}", v.options()),
+            find(&o.lines, &t, &Method::Inclino(p, v)),
+        );
     }
     for peer in crate::study::peers() {
         let l = find(&o.lines, &t, &Method::Peer(peer));
@@ -602,11 +667,20 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
          - Every estimator, inclino and the peers alike, starts from the first accelerometer \
          sample's direction; the accelerometer is given in g (BROAD's m/s² / 9.80665), the gyro \
          in rad/s, with inclino's default axis map RateAxz = −gyr_y, RateAyz = +gyr_x.\n\
-         - Configurations: precision (f64, f32, I16F16, I4F28, I4F12) × form (SinTan = article \
-         form A, CotSec = form B) × trapezoid (off/on) × fallback threshold rz (0.01, 0.1) at \
-         wGyro 10, and a wGyro sweep ({}) in form A without trapezoid at rz 0.01. *all* rows pool \
-         the squared errors of every recording {}.\n",
+         - Configurations: every precision ({}; I8F24 and I6F10 are not among the issue's \
+         formats: they are measured beside them because BROAD's gyro rates exceed the ±8 rad/s \
+         of I4F28 and I4F12) × every line of the grid (the article's method in form A = SinTan \
+         and form B = CotSec × trapezoid off/on × fallback threshold rz 0.01/0.1 at wGyro 10; \
+         the later options; the rotation mode up to `Config::rotation()`), a wGyro sweep ({}) \
+         in the article's configuration and a τ sweep ({} s) in the plain rotation mode. \
+         *all* rows pool the squared errors of every recording {}.\n",
+        precisions_in(o)
+            .iter()
+            .map(|p| p.name())
+            .collect::<Vec<_>>()
+            .join(", "),
         W_SWEEP.map(|w| w.to_string()).join(", "),
+        crate::study::TAU_SWEEP.map(|w| w.to_string()).join(", "),
         if o.recs.iter().any(|r| !r.pooled) {
             "except the embedded excerpt (it is part of trial 08, already counted)"
         } else {
@@ -620,7 +694,8 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
     if tr.iter().any(|t| t == POOLED) {
         let _ = writeln!(
             s,
-            "## Overall (pooled): the article's configuration (wGyro 10, no trapezoid, rz 0.01)\n"
+            "## Overall (pooled): the article's configuration (wGyro 10, no trapezoid, rz 0.01) \
+             and `Config::rotation()`\n"
         );
         md_table(&mut s, &header, &article_table(o, POOLED));
     }
@@ -640,8 +715,8 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
             .into_iter()
             .filter(|p| *p != Precision::F64)
         {
-            for form in [Form::SinTan, Form::CotSec] {
-                let m = Method::Inclino(p, Variant::ARTICLE.with_form(form));
+            for v in headline_variants() {
+                let m = Method::Inclino(p, v);
                 if let Some(Line { stats: Ok(st), .. }) = find(&o.lines, t, &m) {
                     let n = st.dev.map_or(0, |d| d.n);
                     let share = if st.dev_over_1deg > 0 {
@@ -656,7 +731,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
                     rows.push(vec![
                         t.clone(),
                         p.name().into(),
-                        form_name(form).into(),
+                        v.form_label().into(),
                         format!(
                             "{} of {n} ({:.2} %)",
                             st.dev_over_1deg,
@@ -679,7 +754,10 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         ],
         &rows,
     );
-    let _ = writeln!(s, "## Per recording: the article's configuration\n");
+    let _ = writeln!(
+        s,
+        "## Per recording: the article's configuration and `Config::rotation()`\n"
+    );
     for t in tr.iter().filter(|t| *t != POOLED) {
         let _ = writeln!(s, "### {t}\n");
         md_table(&mut s, &header, &article_table(o, t));
@@ -709,21 +787,24 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         );
     }
 
-    let _ = writeln!(
-        s,
-        "## Options: trapezoid rule and fallback threshold (wGyro 10)\n"
-    );
+    let _ = writeln!(s, "## Every configuration of the grid\n");
     let opt_trial = if tr.iter().any(|t| t == POOLED) {
         POOLED.to_string()
     } else {
         tr.first().cloned().unwrap_or_default()
     };
-    let _ = writeln!(s, "Recording: {opt_trial}.\n");
+    let _ = writeln!(
+        s,
+        "Recording: {opt_trial}. The article's method in both forms with and without the \
+         trapezoid rule and at two fallback thresholds; the later options on the article's \
+         method (gyro bias estimation, accelerometer gating, the weight as a time constant); \
+         the rotation mode from plain (wGyro 10, nothing else) to `Config::rotation()`.\n"
+    );
     let mut rows = Vec::new();
     for p in precisions_in(o) {
         for v in crate::study::grid() {
             let m = Method::Inclino(p, v);
-            let mut r = vec![p.name().to_string(), form_name(v.form).into(), v.options()];
+            let mut r = vec![p.name().to_string(), v.form_label().into(), v.options()];
             r.extend(metric_cells(find(&o.lines, &opt_trial, &m)));
             rows.push(r);
         }
@@ -745,7 +826,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         let dt = dt_of(o, t).unwrap_or(f64::NAN);
         let mut r = vec![t.clone()];
         for p in precisions_in(o) {
-            let at10 = find(&o.lines, t, &Method::Inclino(p, Variant::ARTICLE))
+            let at10 = find(&o.lines, t, &Method::Inclino(p, Variant::article()))
                 .and_then(|l| l.stats.as_ref().ok())
                 .map_or(f64::NAN, |st| st.moving.rms());
             r.push(match best_w(&o.lines, t, p) {
@@ -772,7 +853,11 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
             .map(|&w| {
                 let mut r = vec![w.to_string(), format!("{:.4}", dt * (1.0 + w))];
                 for t in &tr {
-                    let l = find(&o.lines, t, &Method::Inclino(p, Variant::ARTICLE.with_w(w)));
+                    let l = find(
+                        &o.lines,
+                        t,
+                        &Method::Inclino(p, Variant::article().with_w(w)),
+                    );
                     r.push(match l.map(|l| &l.stats) {
                         Some(Ok(st)) => cell(st.moving.rms(), 3),
                         Some(Err(e)) => format!("rejected: {e}"),
@@ -785,6 +870,59 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         let hr: Vec<&str> = h.iter().map(String::as_str).collect();
         md_table(&mut s, &hr, &rows);
     }
+
+    let _ = writeln!(s, "## Rotation mode: time-constant sweep\n");
+    let _ = writeln!(
+        s,
+        "The rotation mode with nothing else on, the weight given as a time constant τ \
+         (`Config::time_constant_s`; wGyro = τ/dt − 1). Best τ by RMSE over the moving rows, \
+         and the RMSE of `Config::rotation()` beside it.\n"
+    );
+    let mut h: Vec<String> = vec!["recording".into()];
+    h.extend(precisions_in(o).iter().map(|p| p.name().to_string()));
+    let mut rows = Vec::new();
+    for t in &tr {
+        let mut r = vec![t.clone()];
+        for p in precisions_in(o) {
+            let tuned = find(&o.lines, t, &Method::Inclino(p, Variant::rotation_tuned()))
+                .and_then(|l| l.stats.as_ref().ok())
+                .map_or(f64::NAN, |st| st.moving.rms());
+            r.push(match best_tau(&o.lines, t, p) {
+                Some((tau, e)) => format!(
+                    "τ = {tau} s: {e:.3}° (Config::rotation(): {})",
+                    cell(tuned, 3)
+                ),
+                None => "–".into(),
+            });
+        }
+        rows.push(r);
+    }
+    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
+    md_table(&mut s, &hr, &rows);
+    let _ = writeln!(s, "RMSE over moving rows (°) against τ, f64:\n");
+    let mut h: Vec<String> = vec!["τ (s)".into()];
+    h.extend(tr.iter().cloned());
+    let rows: Vec<Vec<String>> = TAU_SWEEP
+        .iter()
+        .map(|&tau| {
+            let mut r = vec![tau.to_string()];
+            for t in &tr {
+                let l = find(
+                    &o.lines,
+                    t,
+                    &Method::Inclino(Precision::F64, crate::study::rotation_plain().with_tau(tau)),
+                );
+                r.push(match l.map(|l| &l.stats) {
+                    Some(Ok(st)) => cell(st.moving.rms(), 3),
+                    Some(Err(e)) => format!("rejected: {e}"),
+                    None => "–".into(),
+                });
+            }
+            r
+        })
+        .collect();
+    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
+    md_table(&mut s, &hr, &rows);
 
     let _ = writeln!(s, "## Accuracy beside cost\n");
     let acc_trial = if tr.iter().any(|t| t == POOLED) {
@@ -804,8 +942,10 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         None => {
             let _ = writeln!(
                 s,
-                "Cost from `{}` (the MCU cycle harness), accuracy on {acc_trial} with wGyro 10, no \
-                 trapezoid, rz 0.01 (form = the cost row's mode when that names a form, else SinTan).\n",
+                "Cost from `{}` (the MCU cycle harness), accuracy on {acc_trial}: mode \
+                 `article SinTan` / `article CotSec` = the article's configuration in that form, \
+                 `rotation` = the plain rotation mode (wGyro 10, nothing else on), \
+                 `Config::rotation()` = the tuned rotation mode.\n",
                 o.cost.path
             );
             let (rows, skipped) = cost_rows(o, &acc_trial);

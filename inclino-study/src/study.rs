@@ -5,8 +5,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::{Config, Estimator, Form, Scalar, TimeStep};
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
+use inclino::{Config, Estimator, Form, GyroBias, Mode, Scalar, TimeStep};
 
 use crate::data::Recording;
 use crate::metrics::{angle_deg, Hist, RunStats, Stat};
@@ -25,16 +25,23 @@ pub enum Precision {
     I4F28,
     /// Q4.12 (`fixed::types::I4F12`), range ±8, 16 bits.
     I4F12,
+    /// Q8.24 (`fixed::types::I8F24`), range ±128: not one of the shipped formats of the
+    /// issue, measured beside them because BROAD's gyro rates exceed ±8 rad/s.
+    I8F24,
+    /// Q6.10 (`fixed::types::I6F10`), range ±32, 16 bits: likewise.
+    I6F10,
 }
 
 impl Precision {
     /// All, in table order.
-    pub const ALL: [Precision; 5] = [
+    pub const ALL: [Precision; 7] = [
         Precision::F64,
         Precision::F32,
         Precision::I16F16,
         Precision::I4F28,
         Precision::I4F12,
+        Precision::I8F24,
+        Precision::I6F10,
     ];
     /// Name as in the `precision` column (and in target/cost/cost.csv).
     pub fn name(self) -> &'static str {
@@ -44,6 +51,8 @@ impl Precision {
             Precision::I16F16 => "I16F16",
             Precision::I4F28 => "I4F28",
             Precision::I4F12 => "I4F12",
+            Precision::I8F24 => "I8F24",
+            Precision::I6F10 => "I6F10",
         }
     }
     /// Parses a name (case-insensitive).
@@ -62,100 +71,152 @@ pub fn form_name(form: Form) -> &'static str {
     }
 }
 
-/// One estimator configuration (everything in `inclino::Config` except the axis mapping,
-/// which is the library's default, RateAxz = −gyr_y, RateAyz = +gyr_x).
+/// One estimator configuration: an `inclino::Config` (its axis map is always the library's
+/// default, RateAxz = −gyr_y, RateAyz = +gyr_x).
 ///
-/// When the library gains a mode, add a field here, set it in [`Variant::config`] and
-/// [`Variant::options`], and add one line per mode to [`grid`].
+/// A configuration is one line in [`grid`]; a new library option needs only its line there
+/// and, so that tables tell it apart, its key in [`Variant::options`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variant {
-    /// Form A (sin/tan) or form B (cot/sec).
-    pub form: Form,
-    /// Gyro weight wGyro.
-    pub w_gyro: f64,
-    /// Trapezoid rule on the rates.
-    pub trapezoid: bool,
-    /// Fallback threshold on |RzEst|.
-    pub rz_threshold: f64,
+    /// The library configuration.
+    pub config: Config,
 }
 
 impl Variant {
-    /// The article's configuration: form A, wGyro 10, no trapezoid, threshold 0.01.
-    pub const ARTICLE: Variant = Variant {
-        form: Form::SinTan,
-        w_gyro: 10.0,
-        trapezoid: false,
-        rz_threshold: 0.01,
-    };
-
-    /// The library configuration.
-    pub fn config(&self) -> Config {
-        Config {
-            form: self.form,
-            w_gyro: self.w_gyro,
-            trapezoid: self.trapezoid,
-            rz_threshold: self.rz_threshold,
-            ..Config::default()
+    /// The article's configuration (`Config::default()`): form A, wGyro 10, no trapezoid,
+    /// threshold 0.01.
+    pub fn article() -> Variant {
+        Variant {
+            config: Config::default(),
         }
     }
-    /// The `options` column: everything but precision and form, no commas.
+    /// The rotation mode as the library tunes it (`Config::rotation()`).
+    pub fn rotation_tuned() -> Variant {
+        Variant {
+            config: Config::rotation(),
+        }
+    }
+    /// The library configuration.
+    pub fn config(&self) -> Config {
+        self.config
+    }
+    /// Whether this is the article's method.
+    pub fn is_article_mode(&self) -> bool {
+        self.config.mode == Mode::Article
+    }
+    /// The `form` column: SinTan / CotSec in article mode, Rotation in rotation mode.
+    pub fn form_label(&self) -> &'static str {
+        match self.config.mode {
+            Mode::Article => form_name(self.config.form),
+            Mode::Rotation => "Rotation",
+        }
+    }
+    /// The `options` column: everything but precision and form, no commas. For the article
+    /// mode without the later options it is `w=10 trap=off rz=0.01`.
     pub fn options(&self) -> String {
-        format!(
-            "w={} trap={} rz={}",
-            self.w_gyro,
-            if self.trapezoid { "on" } else { "off" },
-            self.rz_threshold
-        )
+        let c = &self.config;
+        let mut v = Vec::new();
+        match c.time_constant_s {
+            Some(t) => v.push(format!("tau={t}s")),
+            None => v.push(format!("w={}", c.w_gyro)),
+        }
+        v.push(format!("trap={}", if c.trapezoid { "on" } else { "off" }));
+        if c.mode == Mode::Article {
+            v.push(format!("rz={}", c.rz_threshold));
+        }
+        if let Some(b) = c.gyro_bias {
+            if b == GyroBias::default() {
+                v.push("bias=on".into());
+            } else {
+                v.push(format!(
+                    "bias=startup{}s/online{}",
+                    b.startup_s,
+                    b.online_tau_s.map_or("-".into(), |t| format!("{t}s"))
+                ));
+            }
+        }
+        if let Some(g) = c.accel_gate_g {
+            v.push(format!("gate={g}g"));
+        }
+        if let Some(l) = c.accel_lpf_s {
+            v.push(format!("lpf={l}s"));
+        }
+        if *c == Config::rotation() {
+            v.push("(Config::rotation())".into());
+        }
+        v.join(" ")
     }
     /// The same options in the other form.
     pub fn with_form(self, form: Form) -> Variant {
-        Variant { form, ..self }
+        let mut v = self;
+        v.config.form = form;
+        v
     }
-    /// The same options with another weight.
+    /// The same options with another weight wGyro (and no time constant).
     pub fn with_w(self, w_gyro: f64) -> Variant {
-        Variant { w_gyro, ..self }
+        let mut v = self;
+        v.config.w_gyro = w_gyro;
+        v.config.time_constant_s = None;
+        v
+    }
+    /// The same options with the weight given as a time constant, s.
+    pub fn with_tau(self, tau_s: f64) -> Variant {
+        let mut v = self;
+        v.config.time_constant_s = Some(tau_s);
+        v
+    }
+    /// Changes the configuration by `f`.
+    pub fn with(self, f: impl FnOnce(&mut Config)) -> Variant {
+        let mut v = self;
+        f(&mut v.config);
+        v
     }
 }
 
-/// The weights of the wGyro sweep (form A, no trapezoid, threshold 0.01).
+/// The weights of the wGyro sweep (article mode, form A, no trapezoid, threshold 0.01).
 pub const W_SWEEP: [f64; 19] = [
     1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 70.0, 100.0, 150.0, 200.0, 300.0, 500.0,
     1000.0, 2000.0, 5000.0,
 ];
 
-/// The main grid, run in every precision: form × trapezoid × fallback threshold at wGyro 10.
-/// One line per configuration.
+/// The time constants (s) of the rotation-mode sweep (rotation mode, nothing else on).
+pub const TAU_SWEEP: [f64; 9] = [0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0];
+
+/// The plain rotation mode: the article's weight (wGyro 10), nothing else on.
+pub fn rotation_plain() -> Variant {
+    Variant::article().with(|c| c.mode = Mode::Rotation)
+}
+
+/// The main grid, run in every precision, one line per configuration: the article's method
+/// in both forms × trapezoid × fallback threshold at wGyro 10, the later options on the
+/// article's method, and the rotation mode from plain to `Config::rotation()`.
 pub fn grid() -> Vec<Variant> {
-    let a = Variant::ARTICLE;
+    let a = Variant::article();
+    let b = a.with_form(Form::CotSec);
+    let r = rotation_plain();
+    let tuned = Variant::rotation_tuned();
     vec![
         a,
-        Variant {
-            trapezoid: true,
-            ..a
-        },
-        Variant {
-            rz_threshold: 0.1,
-            ..a
-        },
-        Variant {
-            trapezoid: true,
-            rz_threshold: 0.1,
-            ..a
-        },
-        a.with_form(Form::CotSec),
-        Variant {
-            trapezoid: true,
-            ..a.with_form(Form::CotSec)
-        },
-        Variant {
-            rz_threshold: 0.1,
-            ..a.with_form(Form::CotSec)
-        },
-        Variant {
-            trapezoid: true,
-            rz_threshold: 0.1,
-            ..a.with_form(Form::CotSec)
-        },
+        a.with(|c| c.trapezoid = true),
+        a.with(|c| c.rz_threshold = 0.1),
+        a.with(|c| (c.trapezoid, c.rz_threshold) = (true, 0.1)),
+        b,
+        b.with(|c| c.trapezoid = true),
+        b.with(|c| c.rz_threshold = 0.1),
+        b.with(|c| (c.trapezoid, c.rz_threshold) = (true, 0.1)),
+        a.with(|c| c.gyro_bias = Some(GyroBias::default())),
+        a.with(|c| c.accel_gate_g = Some(0.1)),
+        a.with_tau(1.0),
+        r,
+        r.with(|c| c.trapezoid = true),
+        r.with_tau(1.0),
+        r.with_tau(1.0)
+            .with(|c| c.gyro_bias = Some(GyroBias::default())),
+        r.with_tau(1.0).with(|c| c.accel_lpf_s = Some(1.5)),
+        r.with_tau(1.0).with(|c| c.accel_gate_g = Some(0.1)),
+        tuned.with(|c| c.gyro_bias = None),
+        tuned.with(|c| c.accel_lpf_s = None),
+        tuned,
     ]
 }
 
@@ -196,7 +257,7 @@ impl Method {
     /// `form` column.
     pub fn form(&self) -> &'static str {
         match self {
-            Method::Inclino(_, v) => form_name(v.form),
+            Method::Inclino(_, v) => v.form_label(),
             Method::Peer(p) => p.name(),
         }
     }
@@ -426,6 +487,8 @@ pub fn run_inclino(
         Precision::I16F16 => run_typed::<I16F16>(rec, variant, true, keep_series),
         Precision::I4F28 => run_typed::<I4F28>(rec, variant, true, keep_series),
         Precision::I4F12 => run_typed::<I4F12>(rec, variant, true, keep_series),
+        Precision::I8F24 => run_typed::<I8F24>(rec, variant, true, keep_series),
+        Precision::I6F10 => run_typed::<I6F10>(rec, variant, true, keep_series),
     }
 }
 
@@ -472,11 +535,14 @@ pub fn jobs(n_recordings: usize, precisions: &[Precision]) -> Vec<Job> {
                 v.push(Job {
                     rec,
                     method: Method::Inclino(p, *g),
-                    keep_series: *g == Variant::ARTICLE,
+                    keep_series: *g == Variant::article() || *g == Variant::rotation_tuned(),
                 });
             }
-            for &w in W_SWEEP.iter() {
-                let s = Variant::ARTICLE.with_w(w);
+            let sweeps = W_SWEEP
+                .iter()
+                .map(|&w| Variant::article().with_w(w))
+                .chain(TAU_SWEEP.iter().map(|&t| rotation_plain().with_tau(t)));
+            for s in sweeps {
                 if !grid.contains(&s) {
                     v.push(Job {
                         rec,

@@ -167,13 +167,13 @@ fn library_f64_matches_the_independent_implementation() {
     for (prefix, expected) in PUBLISHED {
         let path = trial_path(&dir, prefix);
         let rec = inclino_study::data::read_file(&path, None).unwrap();
-        let (stats, _) = run_inclino(&rec, Precision::F64, &Variant::ARTICLE, false).unwrap();
+        let (stats, _) = run_inclino(&rec, Precision::F64, &Variant::article(), false).unwrap();
         let lib = stats.moving.rms();
 
         // Row by row against the independent implementation.
         let samples = read_broad(&path);
         let indep = article_form_a(&samples, 10.0, 1.0 / 285.714, 0.01);
-        let config = Variant::ARTICLE.config();
+        let config = Variant::article().config();
         let mut est = inclino::Estimator::<f64>::new(&config).unwrap();
         let dt = inclino::TimeStep::<f64>::from_seconds(rec.dt).unwrap();
         let mut worst: (f64, usize) = (0.0, 0);
