@@ -183,7 +183,7 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
         Precision::ALL.to_vec()
     };
     // (label, colour index, rotation mode?, points)
-    let mut lines: Vec<(String, usize, bool, Vec<(f64, f64)>)> = Vec::new();
+    let mut lines: Vec<(String, usize, bool, Series)> = Vec::new();
     let trials_methods = trials(o).into_iter().enumerate().flat_map(|(k, t)| {
         [
             (k, t.clone(), Variant::article(), false),
