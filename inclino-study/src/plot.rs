@@ -242,13 +242,14 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
                 (if v > 0.0 { lo.min(v) } else { lo }, hi.max(v))
             });
         let lo = if lo.is_finite() { lo / 3.0 } else { 1e-6 };
-        let hi = (hi * 30.0).max(lo * 10.0);
+        let hi = (hi * 3000.0).max(lo * 10.0);
         let mut chart = b.build_cartesian_2d(xr, (lo..hi).log_scale()).map_err(e)?;
         chart
             .configure_mesh()
             .x_labels(precisions.len() * 4)
             .x_label_formatter(&fmt_x)
             .y_desc("deviation from f64, RMS (deg, log)")
+            .y_label_formatter(&|v: &f64| format!("{v:.0e}"))
             .draw()
             .map_err(e)?;
         for (t, k, rot, pts) in &lines {
@@ -271,7 +272,7 @@ pub fn against_precision(o: &Outcome, path: &Path, deviation: bool) -> PlotResul
             .iter()
             .flat_map(|l| l.3.iter())
             .fold(1.0f64, |m, &(_, v)| m.max(v))
-            * 1.45;
+            * 2.3;
         let mut chart = b.build_cartesian_2d(xr, 0.0..hi).map_err(e)?;
         chart
             .configure_mesh()
