@@ -146,6 +146,9 @@ pub struct RunStats {
     /// sensor's z axis within about 6° of horizontal, where the article's angles
     /// atan2(Rx, Rz), atan2(Ry, Rz) are ill-conditioned).
     pub dev_over_1deg_near_horizontal: u64,
+    /// Of those, rows at most 1 s after a row with a gyro component beyond ±8 rad/s (the range
+    /// of the I4Fxx formats).
+    pub dev_over_1deg_after_saturation: u64,
     /// Steps where the estimator took the Rz≈0 fallback.
     pub fallback_steps: Option<u64>,
     /// Steps where the estimator rejected the accelerometer sample.
@@ -182,5 +185,6 @@ impl RunStats {
         self.nonfinite += o.nonfinite;
         self.dev_over_1deg += o.dev_over_1deg;
         self.dev_over_1deg_near_horizontal += o.dev_over_1deg_near_horizontal;
+        self.dev_over_1deg_after_saturation += o.dev_over_1deg_after_saturation;
     }
 }

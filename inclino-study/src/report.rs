@@ -707,10 +707,19 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
          i.e. the sensor's z axis within about 6° of horizontal: there the article's angles \
          atan2(Rx, Rz) and atan2(Ry, Rz) are ill-conditioned, the fallback switches on and off, \
          and a rounding difference can send a run down the other branch, after which the two \
-         runs differ until the accelerometer pulls them together again.\n"
+         runs differ until the accelerometer pulls them together again. The last column counts \
+         the rows within 1 s after a gyro component beyond ±8 rad/s, the range of I4F28 and \
+         I4F12, where those formats saturate the rate (the rotation mode has no such branch: \
+         most of its large deviations in I4F28 and I4F12 follow a saturated rate, the rest \
+         are the slower recovery after it).\n"
     );
     let mut rows = Vec::new();
-    for t in &tr {
+    let dev_trials: Vec<String> = if tr.iter().any(|t| t == POOLED) {
+        vec![POOLED.to_string()]
+    } else {
+        tr.clone()
+    };
+    for t in &dev_trials {
         for p in precisions_in(o)
             .into_iter()
             .filter(|p| *p != Precision::F64)
@@ -728,6 +737,15 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
                     } else {
                         "–".into()
                     };
+                    let sat = if st.dev_over_1deg > 0 {
+                        format!(
+                            "{:.0} %",
+                            100.0 * st.dev_over_1deg_after_saturation as f64
+                                / st.dev_over_1deg as f64
+                        )
+                    } else {
+                        "–".into()
+                    };
                     rows.push(vec![
                         t.clone(),
                         p.name().into(),
@@ -738,6 +756,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
                             100.0 * st.dev_over_1deg as f64 / n.max(1) as f64
                         ),
                         share,
+                        sat,
                     ]);
                 }
             }
@@ -751,6 +770,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
             "form",
             "rows > 1° from f64",
             "of which abs(Rz) < 0.1",
+            "of which ≤ 1 s after a gyro component beyond ±8 rad/s",
         ],
         &rows,
     );

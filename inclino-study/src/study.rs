@@ -433,7 +433,9 @@ fn run_typed<T: Scalar>(
     let mut scorer = Scorer::new(rec, keep_series);
     let mut dev = Stat::default();
     let mut hist = Hist::default();
-    let (mut big, mut big_horizontal) = (0u64, 0u64);
+    let (mut big, mut big_horizontal, mut big_saturated) = (0u64, 0u64, 0u64);
+    let window = (1.0 / rec.dt).round() as usize;
+    let mut last_saturation: Option<usize> = None;
     let (mut fallback, mut acc_rej, mut gyr_rej) = (0u64, 0u64, 0u64);
     for (i, row) in rec.rows.iter().enumerate() {
         let acc = match &raw_acc {
@@ -455,10 +457,16 @@ fn run_typed<T: Scalar>(
             let d = angle_deg(rest, o64.rest);
             dev.push(d);
             hist.push(d);
+            if row.gyr.iter().any(|g| g.abs() > 8.0) {
+                last_saturation = Some(i);
+            }
             if d > 1.0 {
                 big += 1;
                 if o64.rest[2].abs() < 0.1 {
                     big_horizontal += 1;
+                }
+                if last_saturation.is_some_and(|k| i - k <= window) {
+                    big_saturated += 1;
                 }
             }
         }
@@ -471,6 +479,7 @@ fn run_typed<T: Scalar>(
     stats.dev_hist = compare_with_f64.then_some(hist);
     stats.dev_over_1deg = big;
     stats.dev_over_1deg_near_horizontal = big_horizontal;
+    stats.dev_over_1deg_after_saturation = big_saturated;
     Ok((stats, series))
 }
 
