@@ -651,6 +651,25 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         );
     }
     summary(&mut s, o);
+    if let Some(rel) = plots_rel {
+        let _ = writeln!(s, "## Plots\n");
+        let _ = writeln!(
+            s,
+            "![RMSE over moving rows against precision]({rel}/error_vs_precision.svg)\n\n\
+             ![Deviation from f64 against precision]({rel}/deviation_vs_precision.svg)\n\n\
+             ![wGyro sweep, f64]({rel}/wgyro_sweep.svg)\n\n\
+             Error over time (each point the largest error in its bucket): the article's \
+             configuration in f64, `Config::rotation()` in every precision, and the peers.\n"
+        );
+        for r in &o.recs {
+            let _ = writeln!(
+                s,
+                "![Error over time, {}]({rel}/{})\n",
+                r.name,
+                crate::plot::time_plot_name(&r.name)
+            );
+        }
+    }
     let _ = writeln!(s, "## What is measured\n");
     let _ = writeln!(
         s,
@@ -699,7 +718,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         );
         md_table(&mut s, &header, &article_table(o, POOLED));
     }
-    let _ = writeln!(s, "### Where the deviation from f64 is\n");
+    let _ = writeln!(s, "## Where the deviation from f64 is\n");
     let _ = writeln!(
         s,
         "Rows whose estimate is more than 1° from the f64 estimate of the same configuration \
@@ -997,23 +1016,6 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
         }
     }
 
-    if let Some(rel) = plots_rel {
-        let _ = writeln!(s, "## Plots\n");
-        let _ = writeln!(
-            s,
-            "![RMSE over moving rows against precision]({rel}/error_vs_precision.svg)\n\n\
-             ![Deviation from f64 against precision]({rel}/deviation_vs_precision.svg)\n\n\
-             ![wGyro sweep, f64]({rel}/wgyro_sweep.svg)\n"
-        );
-        for r in &o.recs {
-            let _ = writeln!(
-                s,
-                "![Error over time, {}]({rel}/{})\n",
-                r.name,
-                crate::plot::time_plot_name(&r.name)
-            );
-        }
-    }
     let _ = writeln!(
         s,
         "All numbers of every configuration are in `results.csv` (header `{CSV_HEADER}`).\n"
