@@ -5,7 +5,7 @@
 //!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
 //!   MIN, MAX): 2 138 `x` values, 140 million pairs. The full 2^32 sweep is
 //!   `atan2_i16_all_pairs` (ignored: about 5 minutes on 2 cores;
-//!   last run: max 0.6946 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
+//!   last run: max 0.6803 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
 //!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
 //! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
 //!   4 096 angles each), 1 000 000 seeded full-range pairs, 1 000 000 seeded pairs of random

@@ -17,7 +17,7 @@ pub struct ErrorBound {
 
 /// `atan2_i32`, I16F16 (`frac` 16).
 pub const ATAN2_I16F16: ErrorBound = ErrorBound {
-    max_lsb: 0.63,
+    max_lsb: 0.64,
     rms_lsb: 0.3,
 };
 /// `atan2_i32`, I4F28.
@@ -30,9 +30,10 @@ pub const ATAN2_I3F29: ErrorBound = ErrorBound {
     max_lsb: 1.08,
     rms_lsb: 0.34,
 };
-/// `atan2_i16`, I4F12.
+/// `atan2_i16`, I4F12: the max is that of the full 2^32 sweep (the ignored test
+/// `atan2_i16_all_pairs`), which is above the default sweep's.
 pub const ATAN2_I4F12: ErrorBound = ErrorBound {
-    max_lsb: 0.7,
+    max_lsb: 0.69,
     rms_lsb: 0.3,
 };
 /// `sin_cos_i32`, I16F16 (sine and cosine together).

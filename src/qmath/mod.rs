@@ -3,7 +3,8 @@
 //! Every kernel takes and returns the raw bits of a signed Q format with `frac` fractional
 //! bits (angles in radians), so one function serves every format of the same width:
 //! I16F16 (`frac` 16), I4F28 (28) and I3F29 (29) on `i32`, I4F12 (12) on `i16`. `frac` is a
-//! run-time parameter, but each kernel is `#[inline]`, so a constant `frac` folds away.
+//! run-time parameter; each public function is an always-inlined `match` on it that calls a
+//! `const`-generic instance, so a constant `frac` selects one folded instance per format.
 //!
 //! Guarantees, for every input bit pattern:
 //! - no panic, no overflow, no silent wrap: every arithmetic step either has a bound that
@@ -14,15 +15,15 @@
 //!   `frac > 20` (the 64-bit CORDIC path); the 16-bit kernels use only 16/32-bit integers.
 //!
 //! A `frac` outside the documented range (16..=29 for the `i32` kernels, 8..=13 for the `i16`
-//! kernels) is a caller error; it is clamped into the range, so the result is then that of the
-//! nearest supported format, never a panic.
+//! kernels) is a caller error; the nearest supported format is used, never a panic.
 //!
 //! The measured error bounds quoted in each function's documentation are the constants in
 //! [`bounds`]; the tests (`tests/qmath_*.rs`) assert them and `docs/TRIG.md` tabulates them.
 //!
-//! Constant tables (all `const`, so only the entries actually read are emitted): the arctangent
-//! table is 11 × `u32` (44 bytes) for the 32-bit CORDIC and 22 × `i64` (176 bytes) for the
-//! 64-bit one; the reciprocal-square-root seed table is 24 × `u16` (48 bytes). On AVR a table
+//! Constant tables (all `const`, so only the entries actually read are emitted): arctangents
+//! 13 × `u32` (52 bytes, vectoring), 11 × `i32` (44 bytes, 32-bit rotation) and 22 × `i64`
+//! (176 bytes, 64-bit rotation); the reciprocal-square-root seed table is 24 × `u16`
+//! (48 bytes). On AVR a table
 //! that is read at run time lives in SRAM unless moved to program memory.
 
 pub mod bounds;
@@ -62,11 +63,11 @@ const fn q64_round(v: u64, sh: u32) -> u64 {
     ((v >> (sh - 1)) + 1) >> 1
 }
 
-/// `atan(2^-i)` in Q32 (`u32`), i = 0..=10; for i >= 11 it is exactly `2^(32-i)`.
-const ATAN_Q32: [u32; 11] = {
-    let mut t = [0u32; 11];
+/// `atan(2^-i)` in Q32 (`u32`), i = 0..=12 (from i = 11 on it is exactly `2^(32-i)`).
+const ATAN_Q32: [u32; 13] = {
+    let mut t = [0u32; 13];
     let mut i = 0;
-    while i < 11 {
+    while i < 13 {
         t[i] = q64_round(ATAN_Q64[i], 32) as u32;
         i += 1;
     }
@@ -159,20 +160,48 @@ const RSQRT_SEED_Q16: [u16; 24] = [
     39979, 39081, 38240, 37451, 36709, 36010, 35349, 34723, 34129, 33565, 33028,
 ];
 
+/// Calls the `frac`-specialised instance of a kernel: the public functions are this match,
+/// inlined at the call site, so a constant `frac` picks one instance at compile time (even
+/// where LLVM would not inline the kernel itself) and every `frac` used gets its own folded
+/// copy; an out-of-range `frac` selects the nearest supported one.
+macro_rules! dispatch_i32 {
+    ($f:ident, $frac:expr, $($a:expr),*) => {
+        match $frac {
+            0..=16 => $f::<16>($($a),*),
+            17 => $f::<17>($($a),*),
+            18 => $f::<18>($($a),*),
+            19 => $f::<19>($($a),*),
+            20 => $f::<20>($($a),*),
+            21 => $f::<21>($($a),*),
+            22 => $f::<22>($($a),*),
+            23 => $f::<23>($($a),*),
+            24 => $f::<24>($($a),*),
+            25 => $f::<25>($($a),*),
+            26 => $f::<26>($($a),*),
+            27 => $f::<27>($($a),*),
+            28 => $f::<28>($($a),*),
+            _ => $f::<29>($($a),*),
+        }
+    };
+}
+
+/// [`dispatch_i32`] for the 16-bit kernels (`frac` 8..=13).
+macro_rules! dispatch_i16 {
+    ($f:ident, $frac:expr, $($a:expr),*) => {
+        match $frac {
+            0..=8 => $f::<8>($($a),*),
+            9 => $f::<9>($($a),*),
+            10 => $f::<10>($($a),*),
+            11 => $f::<11>($($a),*),
+            12 => $f::<12>($($a),*),
+            _ => $f::<13>($($a),*),
+        }
+    };
+}
+
 // ---------------------------------------------------------------------------------------------
 // Small helpers
 // ---------------------------------------------------------------------------------------------
-
-#[inline(always)]
-const fn clamp_u32(v: u32, lo: u32, hi: u32) -> u32 {
-    if v < lo {
-        lo
-    } else if v > hi {
-        hi
-    } else {
-        v
-    }
-}
 
 /// High word of the 64-bit product of two `u32`, exact.
 ///
@@ -267,29 +296,38 @@ fn step_i32(v: i32, i: u32) -> i32 {
 // 2^32; its true final value lies in [-2^-n, pi/4 + 2^-n], so the wrapped value is exact.
 // After the last iteration the residual angle is within [0, 2^-n] of the sign of w; adding
 // half of that interval leaves at most 2^-(n+1), and n = frac + 2 makes it 1/8 LSB.
+// Only the first k = (frac + 7) / 3 iterations need the table and the x growth (see
+// `vectoring_full_iters`); the rest divide.
+
+/// Iterations of the full vectoring phase (x grows, table angles) for `frac`: after k of
+/// them the remaining angle t = y/x is below 2^-k, and the rest is a plain division of y by
+/// a constant x; atan(t) - t <= t^3/3 < 2^-3k/3 <= 2^-(frac+6.6) for k = (frac + 7) / 3.
+#[inline(always)]
+const fn vectoring_full_iters(frac: u32) -> u32 {
+    (frac + 7) / 3
+}
 
 /// Vectoring CORDIC in `u32`: `x` in [2^30, 2^31], `0 <= y <= x`. Returns atan(y/x) in Q32
-/// modulo 2^32 (true value in [-2^-(n+1), pi/4 + 2^-(n+1)]). `n <= 31`.
+/// modulo 2^32 (true value in [-2^-(n+1), pi/4 + 2^-(n+1)]). `k <= 12` full iterations,
+/// `n <= 31` in all.
+///
+/// Phase 1 (i = 1..=k): CORDIC with the table angles and x growth. Phase 2 (i = k+1..=n): x
+/// is constant (its remaining growth is below 2^-2k relative, and it multiplies an angle
+/// below 2^-k), the angles are 2^-i, so the steps are a non-restoring division producing
+/// one quotient bit each, in `i32` on W = w/4 (|W| <= X = x/4 < 2^30, so 2W fits).
 #[inline(always)]
-fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
+fn vectoring_u32(mut x: u32, y: u32, k: u32, n: u32) -> u32 {
     let mut m = y;
     let mut neg: u32 = 0; // all ones while w_i < 0
     let mut z: u32 = 0;
     let mut i = 1;
-    while i <= n {
-        let a = if i < 11 {
-            ATAN_Q32[i as usize]
-        } else {
-            1u32 << (32 - i)
-        };
+    while i <= k {
+        let a = ATAN_Q32[i as usize];
         z = z.wrapping_add((a ^ neg).wrapping_sub(neg)); // z +- a (mod 2^32)
         let x_old = x;
-        let sh = 2 * i - 1;
-        if sh < 32 {
-            // m <= x <= 1.6468 * 2^31 < u32::MAX - 1, so `+ 1` cannot overflow; the sum
-            // x + (m >> sh) stays below K' |v| (+ n rounding units), far under 2^32.
-            x += ((m >> (sh - 1)) + 1) >> 1;
-        }
+        // m <= x <= 1.6468 * 2^31 < u32::MAX - 1, so `+ 1` cannot overflow; the sum
+        // x + (m >> (2i-1)) stays below K' |v| (+ k rounding units), far under 2^32.
+        x += ((m >> (2 * i - 2)) + 1) >> 1;
         // m' = |m - (x_old - m)|, sign flipped when m < x_old - m. Branch-free: `d` is the
         // exact difference modulo 2^32 and `flip` (all ones or zero) negates it.
         let rest = x_old - m; // m <= x_old
@@ -299,40 +337,69 @@ fn vectoring_u32(mut x: u32, y: u32, n: u32) -> u32 {
         neg ^= flip;
         i += 1;
     }
-    let half = 1u32 << (31 - n);
-    z.wrapping_add((half ^ neg).wrapping_sub(neg))
-}
-
-/// Vectoring CORDIC in `u16` state: `x` in [2^14, 2^15], `0 <= y <= x`; x_n <= 1.6468 * 2^15
-/// = 53 962 < 2^16. Angle in Q32 modulo 2^32 as in `vectoring_u32`. `n <= 15`.
-#[inline(always)]
-fn vectoring_u16(mut x: u16, y: u16, n: u32) -> u32 {
-    let mut m = y;
-    let mut neg: u32 = 0;
-    let mut z: u32 = 0;
-    let mut i = 1;
+    // Phase 2: W = +-m/4, X = x/4 < 2^30; quotient bits b_i = (W_i >= 0).
+    let xs = (x >> 2) as i32;
+    let ms = (m >> 2) as i32;
+    let mut w = (ms ^ neg as i32) - neg as i32;
+    let mut q: u32 = 0;
     while i <= n {
-        let a = if i < 11 {
-            ATAN_Q32[i as usize]
-        } else {
-            1u32 << (32 - i)
-        };
-        z = z.wrapping_add((a ^ neg).wrapping_sub(neg));
-        let x_old = x;
-        let sh = 2 * i - 1;
-        if sh < 16 {
-            // m <= x < 53 962, so neither `+ 1` nor the sum can reach 2^16.
-            x += ((m >> (sh - 1)) + 1) >> 1;
-        }
-        let rest = x_old - m;
-        let flip16 = 0u16.wrapping_sub((m < rest) as u16);
-        let d = m.wrapping_sub(rest);
-        m = (d ^ flip16).wrapping_sub(flip16);
-        neg ^= flip16 as i16 as i32 as u32;
+        let s = w >> 31; // 0 or -1
+        w = (w << 1) - ((xs ^ s) - s); // |w| <= X < 2^30 before, so 2w fits
+        q = (q << 1) + (1 + s) as u32;
         i += 1;
     }
+    // sum_{i=k+1..n} +-2^(32-i) = 2 B - (2^(32-k) - 2^(32-n)), B = q 2^(32-n)
+    let steps = (q << (33 - n))
+        .wrapping_sub(1u32 << (32 - k))
+        .wrapping_add(1u32 << (32 - n));
+    let half = 1u32 << (31 - n); // the residual's sign is that of w_{n+1}
+    let s = (w >> 31) as u32;
+    z.wrapping_add(steps)
+        .wrapping_add((half ^ s).wrapping_sub(s))
+}
+
+/// Vectoring CORDIC in `u16` state: `x` in [2^14, 2^15], `0 <= y <= x`; x stays below
+/// 1.6468 * 2^15 = 53 962 < 2^16. Same two phases as `vectoring_u32` (phase 2 without the x
+/// growth and table, still in magnitude/sign form). Angle in Q32 modulo 2^32. `k <= 6`,
+/// `n <= 15`.
+#[inline(always)]
+fn vectoring_u16(mut x: u16, y: u16, k: u32, n: u32) -> u32 {
+    let mut m = y;
+    let mut neg: u16 = 0;
+    let mut z: u32 = 0;
+    let mut i = 1;
+    while i <= k {
+        let a = ATAN_Q32[i as usize];
+        let n32 = neg as i16 as i32 as u32;
+        z = z.wrapping_add((a ^ n32).wrapping_sub(n32));
+        let x_old = x;
+        // m <= x < 53 962, so neither `+ 1` nor the sum can reach 2^16.
+        x += ((m >> (2 * i - 2)) + 1) >> 1;
+        let rest = x_old - m;
+        let flip = 0u16.wrapping_sub((m < rest) as u16);
+        let d = m.wrapping_sub(rest);
+        m = (d ^ flip).wrapping_sub(flip);
+        neg ^= flip;
+        i += 1;
+    }
+    // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4).
+    let mut q: u32 = 0;
+    while i <= n {
+        q = (q << 1) + (1 - (neg & 1)) as u32; // bit 1 while w_i >= 0
+        let rest = x - m;
+        let flip = 0u16.wrapping_sub((m < rest) as u16);
+        let d = m.wrapping_sub(rest);
+        m = (d ^ flip).wrapping_sub(flip);
+        neg ^= flip;
+        i += 1;
+    }
+    let steps = (q << (33 - n))
+        .wrapping_sub(1u32 << (32 - k))
+        .wrapping_add(1u32 << (32 - n));
     let half = 1u32 << (31 - n);
-    z.wrapping_add((half ^ neg).wrapping_sub(neg))
+    let s = neg as i16 as i32 as u32;
+    z.wrapping_add(steps)
+        .wrapping_add((half ^ s).wrapping_sub(s))
 }
 
 /// Reads a Q32 octant angle known to lie in [-2^-14, pi/4 + 2^-14] out of its modulo-2^32 form.
@@ -351,15 +418,20 @@ fn octant_q32(z: u32) -> i64 {
 ///   `[-PI, PI]` where `PI = round(pi * 2^frac)`; `atan2(0, x < 0) = +PI`.
 /// - `frac`: 16..=29 (the format needs 3 integer bits incl. sign for pi); clamped otherwise.
 /// - Method: octant folding, normalisation by leading zeros (no input bit is lost),
-///   `frac + 2` CORDIC vectoring iterations on `u32` with the y coordinate kept scaled,
-///   then a half-step; no division, no multiply. Cost: `frac + 2` iterations of 32-bit
-///   add/shift/compare.
+///   `(frac + 7) / 3` CORDIC vectoring iterations on `u32` with the y coordinate kept
+///   scaled, then `frac + 2` in all with x held constant (a non-restoring division, one
+///   quotient bit per step), then a half-step; no division instruction, no multiply.
 /// - Error, measured against f64 `atan2` (see [`bounds`] and `docs/TRIG.md`):
 ///   I16F16 ≤ [`bounds::ATAN2_I16F16`] LSB, I4F28 ≤ [`bounds::ATAN2_I4F28`],
 ///   I3F29 ≤ [`bounds::ATAN2_I3F29`] (max LSB / RMS LSB in the constants).
-#[inline]
+#[inline(always)]
 pub fn atan2_i32(y: i32, x: i32, frac: u32) -> i32 {
-    let frac = clamp_u32(frac, 16, 29);
+    dispatch_i32!(atan2_i32_imp, frac, y, x)
+}
+
+#[inline]
+fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
+    let frac = FRAC;
     let ax = x.unsigned_abs();
     let ay = y.unsigned_abs();
     let swap = ay > ax;
@@ -376,7 +448,12 @@ pub fn atan2_i32(y: i32, x: i32, frac: u32) -> i32 {
         FRAC_PI_4_Q32
     } else {
         let s = hi.leading_zeros().saturating_sub(1);
-        octant_q32(vectoring_u32(hi << s, lo << s, frac + 2))
+        octant_q32(vectoring_u32(
+            hi << s,
+            lo << s,
+            vectoring_full_iters(frac),
+            frac + 2,
+        ))
     };
     // Unfold in Q32: 0 <= t <= pi * 2^32 < 2^34.
     if swap {
@@ -402,12 +479,17 @@ pub fn atan2_i32(y: i32, x: i32, frac: u32) -> i32 {
 /// - Domain: every `(y, x)`; `(0, 0) -> 0`; result in `[-PI, PI]`, `PI = round(pi * 2^frac)`.
 /// - `frac`: 8..=13, clamped otherwise.
 /// - Method: as `atan2_i32` with a `u16` CORDIC state and a `u32` angle (AVR-friendly: 16-
-///   and 32-bit adds and shifts only), `frac + 2` iterations.
+///   and 32-bit adds and shifts only): `(frac + 7) / 3` full iterations, `frac + 2` in all.
 /// - Error: I4F12 ≤ [`bounds::ATAN2_I4F12`] (max LSB / RMS LSB), measured over all `y` for
 ///   a set of `x` (see `tests/qmath_atan2.rs`; the full 2^32 sweep is an ignored test).
-#[inline]
+#[inline(always)]
 pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
-    let frac = clamp_u32(frac, 8, 13);
+    dispatch_i16!(atan2_i16_imp, frac, y, x)
+}
+
+#[inline]
+fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
+    let frac = FRAC;
     let ax = x.unsigned_abs();
     let ay = y.unsigned_abs();
     let swap = ay > ax;
@@ -422,7 +504,7 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
         FRAC_PI_4_Q29
     } else {
         let s = hi.leading_zeros().saturating_sub(1);
-        let z = vectoring_u16(hi << s, lo << s, frac + 2);
+        let z = vectoring_u16(hi << s, lo << s, vectoring_full_iters(frac), frac + 2);
         rshr_i64(octant_q32(z), 3) as i32
     };
     if swap {
@@ -584,9 +666,14 @@ fn clamp_i32(v: i32, one: i32) -> i32 {
 ///   quadrant, plus one `i64` multiply in the reduction when `frac > 20`.
 /// - Error (max LSB / RMS LSB, see [`bounds`]): I16F16 [`bounds::SIN_COS_I16F16`],
 ///   I4F28 [`bounds::SIN_COS_I4F28`], I3F29 [`bounds::SIN_COS_I3F29`].
-#[inline]
+#[inline(always)]
 pub fn sin_cos_i32(angle: i32, frac: u32) -> (i32, i32) {
-    let frac = clamp_u32(frac, 16, 29);
+    dispatch_i32!(sin_cos_i32_imp, frac, angle)
+}
+
+#[inline]
+fn sin_cos_i32_imp<const FRAC: u32>(angle: i32) -> (i32, i32) {
+    let frac = FRAC;
     // Work on |angle| (2^31 for MIN, fine modulo 2^32) and restore the sign at the end, so
     // sin is exactly odd and cos exactly even.
     let mag = angle.unsigned_abs();
@@ -626,9 +713,14 @@ pub fn sin_cos_i32(angle: i32, frac: u32) -> (i32, i32) {
 ///   state; 16-bit state would lose
 ///   about 3 LSB to rounding). No `i64`.
 /// - Error: I4F12 [`bounds::SIN_COS_I4F12`], exhaustive over all 65 536 angles.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_i16(angle: i16, frac: u32) -> (i16, i16) {
-    let frac = clamp_u32(frac, 8, 13);
+    dispatch_i16!(sin_cos_i16_imp, frac, angle)
+}
+
+#[inline]
+fn sin_cos_i16_imp<const FRAC: u32>(angle: i16) -> (i16, i16) {
+    let frac = FRAC;
     // |angle| <= 2^15; |angle| * 20 861 < 2^30. Sign restored at the end as in sin_cos_i32.
     let mag = angle.unsigned_abs() as u32;
     let t = mag * FRAC_2_PI_Q15;
@@ -674,27 +766,38 @@ fn isqrt_round_u64(n: u64) -> u64 {
     }
 }
 
-/// round(sqrt(n)) for n < 2^30, in `u32`.
+/// round(sqrt(x * 2^frac)) in `u32` only, for `0 < x < 2^31` and `frac <= 24`: the bits of
+/// `x << frac` are fed two at a time from the top (digit-by-digit root), the trailing zero
+/// pairs without any shifting of the input. rem <= 2 root <= 2^28.5 (root < 2^27.5), so
+/// `rem << 2` and `root << 2` fit.
 #[inline(always)]
-fn isqrt_round_u32(n: u32) -> u32 {
-    if n == 0 {
-        return 0;
-    }
-    let mut rem = n;
-    let mut res: u32 = 0;
-    let mut bit: u32 = 1 << ((31 - n.leading_zeros()) & !1);
-    while bit != 0 {
-        // Branch-free: `take` is all ones when rem >= res + bit.
-        let t = res + bit;
-        let take = 0u32.wrapping_sub((rem >= t) as u32);
-        rem -= t & take;
-        res = (res >> 1) + (bit & take);
-        bit >>= 2;
-    }
-    if rem > res {
-        res + 1
+fn sqrt_shifted_u32(x: u32, frac: u32) -> u32 {
+    // n = x 2^frac = xx 2^(2 zp) with the pairs aligned: odd frac moves one bit into xx.
+    let (mut xx, zp) = if frac & 1 == 0 {
+        (x, frac / 2)
     } else {
-        res
+        (x << 1, (frac - 1) / 2) // x < 2^31
+    };
+    // Skip the leading zero pairs of xx.
+    let lzp = xx.leading_zeros() / 2;
+    xx <<= 2 * lzp; // lzp <= 15 (xx > 0)
+    let mut rem: u32 = 0;
+    let mut root: u32 = 0;
+    let mut k = lzp;
+    while k < 16 + zp {
+        let pair = xx >> 30;
+        xx <<= 2;
+        rem = (rem << 2) | pair;
+        let t = (root << 2) | 1;
+        let take = 0u32.wrapping_sub((rem >= t) as u32); // all ones when rem >= t
+        rem -= t & take;
+        root = (root << 1) | (take & 1);
+        k += 1;
+    }
+    if rem > root {
+        root + 1
+    } else {
+        root
     }
 }
 
@@ -703,28 +806,44 @@ fn isqrt_round_u32(n: u32) -> u32 {
 /// - Domain: every bit pattern; `x < 0 -> 0`. Result `round(sqrt(x * 2^frac))`, at most
 ///   `2^30` (for `x = i32::MAX`, `frac = 29`), so it cannot overflow.
 /// - `frac`: 16..=29, clamped otherwise.
-/// - Method: bit-by-bit square root of the 62-bit `x << frac` (`u64` adds/shifts/compares,
-///   no multiply), about `(31 + frac) / 2` iterations.
-#[inline]
+/// - Method: digit-by-digit square root of `x << frac`, two bits per step, no multiply:
+///   in `u32` for `frac <= 24` (the remainder stays below 2^29), on the 62-bit `u64` value
+///   above; about `(31 + frac) / 2 - lz(x) / 2` steps.
+#[inline(always)]
 pub fn sqrt_i32(x: i32, frac: u32) -> i32 {
-    let frac = clamp_u32(frac, 16, 29);
+    dispatch_i32!(sqrt_i32_imp, frac, x)
+}
+
+#[inline]
+fn sqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
+    let frac = FRAC;
     if x <= 0 {
         return 0;
     }
     // x < 2^31, frac <= 29: n < 2^60, root <= 2^30.
-    isqrt_round_u64((x as u64) << frac) as i32
+    if frac <= 24 {
+        // root < 2^27.5: the 32-bit digit-by-digit form
+        sqrt_shifted_u32(x as u32, frac) as i32
+    } else {
+        isqrt_round_u64((x as u64) << frac) as i32
+    }
 }
 
 /// 16-bit [`sqrt_i32`]: correctly rounded, `x < 0 -> 0`, result `<= 2^14`; `u32` only.
 /// `frac`: 8..=13, clamped otherwise. Error ≤ 0.5 LSB ([`bounds::SQRT_I16`]), exhaustive.
-#[inline]
+#[inline(always)]
 pub fn sqrt_i16(x: i16, frac: u32) -> i16 {
-    let frac = clamp_u32(frac, 8, 13);
+    dispatch_i16!(sqrt_i16_imp, frac, x)
+}
+
+#[inline]
+fn sqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
+    let frac = FRAC;
     if x <= 0 {
         return 0;
     }
     // x < 2^15, frac <= 13: n < 2^28, root <= 2^14.
-    isqrt_round_u32((x as u32) << frac) as i16
+    sqrt_shifted_u32(x as u32, frac) as i16
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -773,9 +892,14 @@ fn rsqrt_seed(m16: u32) -> u32 {
 /// - Error (see [`bounds`]): on the hot range `x` in [0.25, 2]
 ///   I16F16 [`bounds::RSQRT_I16F16`], I4F28 [`bounds::RSQRT_I4F28`],
 ///   I3F29 [`bounds::RSQRT_I3F29`]; the full-domain figures are in `docs/TRIG.md`.
-#[inline]
+#[inline(always)]
 pub fn rsqrt_i32(x: i32, frac: u32) -> i32 {
-    let frac = clamp_u32(frac, 16, 29);
+    dispatch_i32!(rsqrt_i32_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
+    let frac = FRAC;
     if x <= 0 {
         return i32::MAX;
     }
@@ -813,9 +937,14 @@ pub fn rsqrt_i32(x: i32, frac: u32) -> i32 {
 /// `frac`: 8..=13, clamped otherwise. Two Newton steps in 16-bit precision from the same seed
 /// table; `u32` arithmetic only. Error: I4F12 [`bounds::RSQRT_I4F12`] on [0.25, 2], and over
 /// all 32 767 positive inputs as given in `docs/TRIG.md`.
-#[inline]
+#[inline(always)]
 pub fn rsqrt_i16(x: i16, frac: u32) -> i16 {
-    let frac = clamp_u32(frac, 8, 13);
+    dispatch_i16!(rsqrt_i16_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
+    let frac = FRAC;
     if x <= 0 {
         return i16::MAX;
     }
