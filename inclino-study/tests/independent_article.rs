@@ -155,7 +155,7 @@ fn independent_article_reproduces_the_published_rmse() {
 }
 
 /// The library's f64 run of the same configuration, through the tool: must agree with the
-/// published numbers to 0.01°, and with the independent implementation row by row.
+/// published numbers to 0.01°, and with the independent implementation row by row (to 1e-8°).
 #[test]
 fn library_f64_matches_the_independent_implementation() {
     use inclino_study::study::{run_inclino, Precision, Variant};
@@ -194,7 +194,7 @@ fn library_f64_matches_the_independent_implementation() {
                 "{prefix}: library {lib:.4} vs published {expected:.3}"
             ));
         }
-        if worst.0 > 1e-6 {
+        if worst.0 > 1e-8 {
             failures.push(format!(
                 "{prefix}: row {} differs from the independent run by {:.3e} deg",
                 worst.1, worst.0
