@@ -13,6 +13,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 MCU=$ROOT/mcu
 OUT=$ROOT/target/cost
 CHIPS=${CHIPS:-"m0 avr rv32"}
+case " $CHIPS " in *" avr "*) CHIPS="$CHIPS avr1284" ;; esac
 T0=$(date +%s)
 say() { printf '== %s (%ss)\n' "$*" $(($(date +%s) - T0)); }
 
@@ -88,48 +89,52 @@ m0() {
             -plugin "$MCU/qemu-m0-plugin/libm0cycles.so,start=$s,end=$e" -d plugin -D "$log.plugin" \
             -kernel "$elf" >"$log" || { echo "!! m0 $img failed"; cat "$log"; }
         cat "$log.plugin" >>"$log"
-        printf 'cortex-m0\t%s\t\t%s\t%s\n' "$img" "$log" "$(sizes size "$elf")" >>"$OUT/runs-m0.tsv"
+        printf 'cortex-m0\t%s\t\t%s\t%s\n' "$img" "$log" "$(sizes size "$elf")" >>"$OUT/runs-cortex-m0.tsv"
+    done
+}
+# AVR: images that fit the ATmega328P's 32 KB run on it; the estimator images and the float
+# primitive images do not fit (at opt-level 3) and are built for the ATmega1284P instead (same
+# AVR core and instruction timings, 16-bit PC, 128 KB of flash) with base images of their own.
+# Two chains with separate target folders (the two CPUs need separate core builds anyway).
+AVR_BIG=${AVR_BIG:-"est-f32 est-f64 est-i16f16 est-i4f28 est-i4f12 prims-f32 prims-f64"}
+avr_one() { # chip image variant: build, run, record
+    tag=$2${3:++$3}
+    log=$OUT/logs/$1-$tag.log
+    if [ "$1" = atmega328p ]; then dir=$MCU/target/avr cpu=; else dir=$MCU/target/avr1284 cpu=atmega1284p; fi
+    CARGO_TARGET_DIR=$dir RUSTFLAGS="-C target-cpu=${cpu:-atmega328p}" RUSTC_BOOTSTRAP=1 \
+        cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || { cat "$log.build"; return 1; }
+    elf=$OUT/elf/$1-$tag.elf
+    cp "$dir/avr-none/release/avr-fw.elf" "$elf"
+    timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$1" >"$log" 2>&1 || { echo "!! $1 $tag failed"; cat "$log"; }
+    z=$(sizes avr-size "$elf")
+    if [ "$1" = atmega1284p ] && [ "${2#base-}" = "$2" ] && [ "$(echo "$z" | awk '{print $1 + $2}')" -le 32768 ]; then
+        echo "note: $tag fits 32 KB: it could run on the ATmega328P (remove it from AVR_BIG)"
+    fi
+    printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "${3:++avr-libc}" "$log" "$z" >>"$OUT/runs-$1.tsv"
+}
+avr_variants() { # chip images...: each image, plus its avr-libc float variant where it has floats
+    chip=$1; shift
+    cd "$MCU/avr-fw"
+    for img in "$@"; do
+        avr_one "$chip" "$img" "" || return 1
+        case $img in est-f32|prims-f32|madgwick|mahony) avr_one "$chip" "$img" avrlibc || return 1 ;; esac
     done
 }
 avr() {
-    export CARGO_TARGET_DIR=$MCU/target/avr RUSTC_BOOTSTRAP=1
-    cd "$MCU/avr-fw"
-    big_bases=""
-    # avr_one chip image variant: build (for the ATmega1284P if chip says so), run, record.
-    avr_one() {
-        tag=$2${3:++$3}
-        log=$OUT/logs/$1-$tag.log
-        if [ "$1" = atmega328p ]; then
-            dir=$CARGO_TARGET_DIR
-            cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || return 1
-        else
-            dir=$MCU/target/avr1284
-            CARGO_TARGET_DIR=$dir RUSTFLAGS="-C target-cpu=atmega1284p" \
-                cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || return 1
-        fi
-        elf=$OUT/elf/$1-$tag.elf
-        cp "$dir/avr-none/release/avr-fw.elf" "$elf"
-        timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$1" >"$log" 2>&1 || { echo "!! $1 $tag failed"; cat "$log"; }
-        printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "${3:++avr-libc}" "$log" "$(sizes avr-size "$elf")" >>"$OUT/runs-avr.tsv"
-    }
-    for img in $IMAGES; do
-        for variant in "" avrlibc; do
-            case "$variant:$img" in avrlibc:est-f32|avrlibc:prims-f32|avrlibc:madgwick|avrlibc:mahony|:*) ;; *) continue ;; esac
-            if ! avr_one atmega328p "$img" "$variant"; then
-                log=$OUT/logs/atmega328p-$img${variant:++$variant}.log
-                grep -q "overflowed" "$log.build" || { cat "$log.build"; return 1; }
-                rm -f "$log.build"
-                # Too big for 32 KB: the ATmega1284P, same core and timings, 128 KB of flash;
-                # with its own base image for the flash and RAM deltas.
-                avr_one atmega1284p "$img" "$variant" || { cat "$OUT/logs/atmega1284p-$img${variant:++$variant}.log.build"; return 1; }
-                case $img in est-*) base=base-${img#est-} ;; madgwick|mahony) base=base-f32 ;; *) base="" ;; esac
-                if [ -n "$base" ] && ! echo "$big_bases" | grep -qw -- "$base"; then
-                    avr_one atmega1284p "$base" "" || return 1
-                    big_bases="$big_bases $base"
-                fi
-            fi
-        done
+    small=""
+    for img in $IMAGES; do echo " $AVR_BIG " | grep -q " $img " || small="$small $img"; done
+    # shellcheck disable=SC2086
+    avr_variants atmega328p $small
+}
+avr1284() {
+    big="" bases=""
+    for img in $AVR_BIG; do
+        echo " $IMAGES " | grep -q " $img " || continue
+        big="$big $img"
+        case $img in est-*) bases="$bases base-${img#est-}" ;; esac
     done
+    # shellcheck disable=SC2086
+    avr_variants atmega1284p $bases $big
 }
 rv32() {
     export CARGO_TARGET_DIR=$MCU/target/rv32
@@ -141,14 +146,14 @@ rv32() {
         cp "$CARGO_TARGET_DIR/riscv32imc-unknown-none-elf/release/rv32-fw" "$elf"
         timeout 600 qemu-system-riscv32 -M virt -bios none -nographic -monitor none -serial stdio \
             -icount shift=0 -kernel "$elf" >"$log" 2>&1 || { echo "!! rv32 $img failed"; cat "$log"; }
-        printf 'rv32imc\t%s\t\t%s\t%s\n' "$img" "$log" "$(sizes size "$elf")" >>"$OUT/runs-rv32.tsv"
+        printf 'rv32imc\t%s\t\t%s\t%s\n' "$img" "$log" "$(sizes size "$elf")" >>"$OUT/runs-rv32imc.tsv"
     done
 }
 
 rm -f "$OUT"/runs-*.tsv
 pids=""
 for chip in $CHIPS; do
-    say "$chip: build and run $(echo $IMAGES | wc -w) images"
+    say "$chip: build and run its images"
     ( $chip ) >"$OUT/logs/$chip.out" 2>&1 &
     pids="$pids $!"
 done
@@ -160,6 +165,7 @@ cat "$OUT"/runs-*.tsv >"$OUT/runs.tsv"
 
 # --- 4. report: compare checksums with the host, write cost.csv and docs/COST.md ---------
 {
+    echo "measured: $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo "${COST_REV:-unknown revision}")"
     rustc --version
     qemu-system-arm --version | head -1
     echo "simavr $(dpkg-query -W -f '${Version}' simavr 2>/dev/null || echo '?'), avr-gcc $(avr-gcc -dumpversion), avr-libc $(dpkg-query -W -f '${Version}' avr-libc 2>/dev/null || echo '?')"

@@ -1,7 +1,7 @@
 /* Runs an AVR ELF in libsimavr and reports, for the cost harness:
  *   "region <k> cycles=<n>"  for every GPIOR0 write of 1 (start) then 2 (end),
  *   "checksum 0x<8 hex>"     for every four bytes written to GPIOR1 (little endian),
- *   "done" at GPIOR0 = 0xFF, "PANIC" at 0xEE (exit status 3),
+ *   "done" at GPIOR0 = 0xFF, "PANIC" at 0xEE or on a jump to the reset vector (exit status 3),
  *   "stack peak=<bytes> static=<bytes> free=<bytes>" at the end, and "STACK OVERFLOW" (exit
  *   status 4) when the stack reached .data/.bss. The stack pointer is sampled after every
  *   instruction; a region's "stack=" is its deepest point below the SP at its start marker.
@@ -64,6 +64,8 @@ int main(int argc, char **argv)
         uint16_t s = sp(avr);
         if (s < sp_min) sp_min = s;
         if (s < sp_min_region) sp_min_region = s;
+        /* A jump to the reset vector after start-up: a crash that would restart main. */
+        if (avr->pc == 0 && avr->cycle > 16) { printf("PANIC (jump to the reset vector)\n"); done = 2; }
     }
     if (!done) printf("stopped at pc 0x%x (state %d), cycle %llu\n", avr->pc, st, (unsigned long long)avr->cycle);
     printf("stack peak=%u static=%u free=%d\n", (unsigned)(avr->ramend - sp_min),

@@ -316,8 +316,11 @@ fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, mode: &'static str
     h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: N as u32 }, f.0);
 }
 
+/// The empty-step baseline region, and the checksum of the inputs as read on the target (so
+/// every image links the same checksum and printing code: flash deltas are the filter's).
 fn base<P: Prec, H: Harness>(h: &mut H) {
     time_steps::<P, _, H>(h, Kind::Baseline, "empty step", &mut Empty);
+    check_steps::<P, _, H>(h, "empty step", &mut Empty, 4);
 }
 
 #[cfg(feature = "inclino")]
