@@ -4,8 +4,9 @@
 //! - I4F12 (`atan2_i16`, frac 12): every `y` (all 65 536) for each `x` in: all |x| <= 512,
 //!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
 //!   MIN, MAX): 2 138 `x` values, 140 million pairs. The full 2^32 sweep is
-//!   `atan2_i16_all_pairs` (ignored: about 5 minutes on 2 cores;
-//!   last run: max 0.6803 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
+//!   `atan2_i16_all_pairs` (ignored: about 10 minutes on 2 cores for both states; last run,
+//!   `u16` state: max 0.6803 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
+//!   Both CORDIC states of `atan2_i16` (`u16` on AVR, `u32` elsewhere) run every sweep.
 //!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
 //! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
 //!   4 096 angles each), 1 000 000 seeded full-range pairs, 1 000 000 seeded pairs of random
@@ -20,7 +21,14 @@ mod common;
 
 use common::*;
 use inclino::qmath::bounds::{self, ErrorBound};
-use inclino::qmath::{atan2_i16, atan2_i32};
+use inclino::qmath::{__atan2_i16_narrow, __atan2_i16_wide, atan2_i16, atan2_i32};
+
+/// The two CORDIC states of `atan2_i16` (u16 on AVR, u32 elsewhere): both are tested.
+type Atan2I16 = fn(i16, i16, u32) -> i16;
+const VARIANTS_I16: [(&str, Atan2I16); 2] = [
+    ("u16 state", __atan2_i16_narrow),
+    ("u32 state", __atan2_i16_wide),
+];
 
 fn pi_bits(frac: u32) -> i64 {
     (core::f64::consts::PI * scale(frac)).round() as i64
@@ -118,7 +126,7 @@ fn atan2_i32_is_odd_in_y() {
 // 16-bit
 // ----------------------------------------------------------------------------------------
 
-fn all_y_i16(st: &mut Stats, x: i16, frac: u32) {
+fn all_y_i16(st: &mut Stats, x: i16, frac: u32, atan2_i16: Atan2I16) {
     let pi = pi_bits(frac);
     let s = scale(frac);
     for y in i16::MIN..=i16::MAX {
@@ -134,8 +142,8 @@ fn all_y_i16(st: &mut Stats, x: i16, frac: u32) {
 }
 
 /// Runs the all-`y` sweep for each `x` in `xs` on two threads.
-fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
-    let mut st = Stats::new(&format!("atan2_i16 frac {frac}"));
+fn sweep_i16(xs: &[i16], frac: u32, (name, f): (&str, Atan2I16)) -> Stats {
+    let mut st = Stats::new(&format!("atan2_i16 frac {frac} ({name})"));
     let (a, b) = xs.split_at(xs.len() / 2);
     let parts: Vec<Stats> = std::thread::scope(|sc| {
         let hs: Vec<_> = [a, b]
@@ -144,7 +152,7 @@ fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
                 sc.spawn(move || {
                     let mut s = Stats::new("part");
                     for &x in part {
-                        all_y_i16(&mut s, x, frac);
+                        all_y_i16(&mut s, x, frac, f);
                     }
                     s
                 })
@@ -162,19 +170,44 @@ fn sweep_i16(xs: &[i16], frac: u32) -> Stats {
 fn atan2_i4f12_all_y() {
     let xs = atan2_x_set_i16(1);
     assert!(xs.len() > 2000);
-    sweep_i16(&xs, 12).check(bounds::ATAN2_I4F12, 12);
+    for v in VARIANTS_I16 {
+        sweep_i16(&xs, 12, v).check(bounds::ATAN2_I4F12, 12);
+    }
+}
+
+#[test]
+fn atan2_i16_public_is_one_of_the_variants() {
+    let wide = !cfg!(target_arch = "avr");
+    let mut g = Lcg(5);
+    for _ in 0..100_000 {
+        let (y, x) = (g.next_u32() as i16, g.next_u32() as i16);
+        let want = if wide {
+            __atan2_i16_wide(y, x, 12)
+        } else {
+            __atan2_i16_narrow(y, x, 12)
+        };
+        assert_eq!(atan2_i16(y, x, 12), want);
+    }
 }
 
 #[test]
 fn atan2_i16_every_frac() {
     let xs = atan2_x_set_i16(7);
     for frac in 8..=13 {
-        sweep_i16(&xs, frac).check(bounds::ATAN2_I16_ANY_FRAC, frac);
+        for v in VARIANTS_I16 {
+            sweep_i16(&xs, frac, v).check(bounds::ATAN2_I16_ANY_FRAC, frac);
+        }
     }
 }
 
 #[test]
 fn atan2_i16_exact_values() {
+    for (_, atan2_i16) in VARIANTS_I16 {
+        exact_values_i16(atan2_i16);
+    }
+}
+
+fn exact_values_i16(atan2_i16: Atan2I16) {
     for frac in 8..=13 {
         let pi = pi_bits(frac) as i16;
         let half_pi = (core::f64::consts::FRAC_PI_2 * scale(frac)).round() as i16;
@@ -190,11 +223,14 @@ fn atan2_i16_exact_values() {
     }
 }
 
-/// Every one of the 2^32 (y, x) pairs for I4F12. About 5 minutes on 2 cores: run with
+/// Every one of the 2^32 (y, x) pairs for I4F12, both CORDIC states. About 10 minutes on 2
+/// cores: run with
 /// `cargo test --test qmath_atan2 -- --ignored --nocapture` (test profile: overflow checks on).
 #[test]
 #[ignore]
 fn atan2_i16_all_pairs() {
     let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
-    sweep_i16(&xs, 12).check(bounds::ATAN2_I4F12, 12);
+    for v in VARIANTS_I16 {
+        sweep_i16(&xs, 12, v).check(bounds::ATAN2_I4F12, 12);
+    }
 }

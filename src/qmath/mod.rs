@@ -478,8 +478,9 @@ fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
 ///
 /// - Domain: every `(y, x)`; `(0, 0) -> 0`; result in `[-PI, PI]`, `PI = round(pi * 2^frac)`.
 /// - `frac`: 8..=13, clamped otherwise.
-/// - Method: as `atan2_i32` with a `u16` CORDIC state and a `u32` angle (AVR-friendly: 16-
-///   and 32-bit adds and shifts only): `(frac + 7) / 3` full iterations, `frac + 2` in all.
+/// - Method: as `atan2_i32`, `(frac + 7) / 3` full iterations, `frac + 2` in all, with a
+///   `u32` angle and a CORDIC state of `u16` on AVR (16- and 32-bit adds and shifts only)
+///   or `u32` elsewhere; the tests check both states against the same bound.
 /// - Error: I4F12 ≤ [`bounds::ATAN2_I4F12`] (max LSB / RMS LSB), measured over all `y` for
 ///   a set of `x` (see `tests/qmath_atan2.rs`; the full 2^32 sweep is an ignored test).
 #[inline(always)]
@@ -487,8 +488,40 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_imp, frac, y, x)
 }
 
+/// The 16-bit CORDIC state `atan2_i16` uses on AVR (exposed for the tests only).
+#[doc(hidden)]
+#[inline]
+pub fn __atan2_i16_narrow(y: i16, x: i16, frac: u32) -> i16 {
+    dispatch_i16!(atan2_i16_narrow, frac, y, x)
+}
+
+/// The 32-bit CORDIC state `atan2_i16` uses elsewhere (exposed for the tests only).
+#[doc(hidden)]
+#[inline]
+pub fn __atan2_i16_wide(y: i16, x: i16, frac: u32) -> i16 {
+    dispatch_i16!(atan2_i16_wide, frac, y, x)
+}
+
+#[inline]
+fn atan2_i16_narrow<const FRAC: u32>(y: i16, x: i16) -> i16 {
+    atan2_i16_with::<FRAC, false>(y, x)
+}
+
+#[inline]
+fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
+    atan2_i16_with::<FRAC, true>(y, x)
+}
+
+/// `atan2_i16` with the CORDIC state chosen per target: `u16` on AVR (8-bit registers: half
+/// the work of `u32`), `u32` elsewhere (Cortex-M0 would spend extra instructions truncating
+/// 16-bit values in its 32-bit registers).
 #[inline]
 fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
+    atan2_i16_with::<FRAC, { !cfg!(target_arch = "avr") }>(y, x)
+}
+
+#[inline]
+fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
     let frac = FRAC;
     let ax = x.unsigned_abs();
     let ay = y.unsigned_abs();
@@ -504,8 +537,25 @@ fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
         FRAC_PI_4_Q29
     } else {
         let s = hi.leading_zeros().saturating_sub(1);
-        let z = vectoring_u16(hi << s, lo << s, vectoring_full_iters(frac), frac + 2);
-        rshr_i64(octant_q32(z), 3) as i32
+        let k = vectoring_full_iters(frac);
+        let z = if WIDE {
+            // hi << s in [2^14, 2^15], so << 16 gives the [2^30, 2^31] of `vectoring_u32`.
+            vectoring_u32(
+                ((hi << s) as u32) << 16,
+                ((lo << s) as u32) << 16,
+                k,
+                frac + 2,
+            )
+        } else {
+            vectoring_u16(hi << s, lo << s, k, frac + 2)
+        };
+        // Q32 -> Q29 rounded, in u32; a residual below zero (z wrapped near 2^32, at most
+        // 2^-(frac+3) rad) reads as 0, the true angle being >= 0.
+        if z >= 0xF000_0000 {
+            0
+        } else {
+            (((z >> 2) + 1) >> 1) as i32
+        }
     };
     if swap {
         t = FRAC_PI_2_Q29 - t;
