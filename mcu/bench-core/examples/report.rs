@@ -497,10 +497,13 @@ fn dominates(w: &mut String, rows: &[Row]) {
     writeln!(w, "B as numerator and denominator), one `sqrt` (RzGyro) and about eight `mul_s` plus five").unwrap();
     writeln!(w, "coefficient multiply-adds. The table puts the measured step beside that sum of the library's own").unwrap();
     writeln!(w, "kernels, measured one by one on the same chip (cycles on M0 and AVR, instructions on RV32);").unwrap();
-    writeln!(w, "steps in the Rz≈0 fallback skip the trigonometry, so the sum can exceed the mean step.").unwrap();
+    writeln!(w, "steps in the Rz≈0 fallback skip the trigonometry, so the sum can exceed the mean step. What the").unwrap();
+    writeln!(w, "sum leaves out is the rest of `update`: the coefficient multiply-adds, the checks, the flags.").unwrap();
+    writeln!(w, "For f32 note that libm's `sincosf` reduces and evaluates in f64 (soft double even with").unwrap();
+    writeln!(w, "avr-libc's f32 routines), the largest single cost of the f32 step.").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "| chip | type | step (article SinTan) | atan2 | sin_cos | sqrt | normalize2 | normalize3 | mul_s | 2·(atan2 + sin_cos + normalize2 + normalize3) + sqrt + 8·mul_s |").unwrap();
-    writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|").unwrap();
+    writeln!(w, "| chip | type | step (article SinTan) | atan2 | sin_cos | sqrt | normalize2 | normalize3 | mul_s | 2·(atan2 + sin_cos + normalize2 + normalize3) + sqrt + 8·mul_s | largest term |").unwrap();
+    writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|").unwrap();
     for (chip, metric) in [("cortex-m0", "cycles"), ("AVR", "cycles"), ("rv32imc", "insns")] {
         for p in ["f32", "f64", "I16F16", "I4F28", "I4F12"] {
             let g = |m: &str| {
@@ -524,7 +527,18 @@ fn dominates(w: &mut String, rows: &[Row]) {
                 (Some(x), Some(t)) if t > 0.0 => format!(" ({:.0} % of the step)", 100.0 * x / t),
                 _ => String::new(),
             };
-            writeln!(w, "| {chip} | {p} | {} | {} | {} | {} | {} | {} | {} | {}{share} |", fmt(step), fmt(a), fmt(s), fmt(sq), fmt(n2), fmt(n3), fmt(mu), fmt(sum)).unwrap();
+            let terms = [("2·atan2", a.map(|x| 2.0 * x)), ("2·sin_cos", s.map(|x| 2.0 * x)), ("sqrt", sq),
+                ("2·normalize2", n2.map(|x| 2.0 * x)), ("2·normalize3", n3.map(|x| 2.0 * x)), ("8·mul_s", mu.map(|x| 8.0 * x))];
+            let largest = terms
+                .iter()
+                .filter_map(|(n, v)| v.map(|v| (*n, v)))
+                .max_by(|x, y| x.1.total_cmp(&y.1))
+                .map(|(n, v)| match step {
+                    Some(t) if t > 0.0 => format!("{n}: {:.0} % of the step", 100.0 * v / t),
+                    _ => n.to_string(),
+                })
+                .unwrap_or("–".into());
+            writeln!(w, "| {chip} | {p} | {} | {} | {} | {} | {} | {} | {} | {}{share} | {largest} |", fmt(step), fmt(a), fmt(s), fmt(sq), fmt(n2), fmt(n3), fmt(mu), fmt(sum)).unwrap();
         }
     }
     writeln!(w).unwrap();
