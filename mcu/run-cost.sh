@@ -169,6 +169,7 @@ cat "$OUT"/runs-*.tsv >"$OUT/runs.tsv"
     rustc --version
     qemu-system-arm --version | head -1
     echo "simavr $(dpkg-query -W -f '${Version}' simavr 2>/dev/null || echo '?'), avr-gcc $(avr-gcc -dumpversion), avr-libc $(dpkg-query -W -f '${Version}' avr-libc 2>/dev/null || echo '?')"
+    echo "run-cost.sh: $(($(date +%s) - T0)) s from its start to the report ($(nproc) CPUs; install step $([ "${SKIP_INSTALL:-0}" = 1 ] && echo skipped || echo included))"
     [ "$LIB" = 1 ] || echo "the library did not build: no estimator figures"
 } >"$OUT/env.txt"
 if [ "$(fingerprint)" != "$FP" ]; then

@@ -10,9 +10,22 @@ use std::{env, fs, path::PathBuf, process::Command};
 /// libm.a members that hold f32 arithmetic and its helpers.
 fn wanted(member: &str) -> bool {
     const ARITH: [&str; 16] = [
-        "addsf3.o", "addsf3x.o", "cmpsf2.o", "divsf3.o", "divsf3x.o", "fixsfdi.o", "fixsfsi.o",
-        "fixunssfsi.o", "floatdisf.o", "floatsisf.o", "floatundisf.o", "gesf2.o", "mulsf3.o",
-        "mulsf3x.o", "negsf2.o", "unordsf2.o",
+        "addsf3.o",
+        "addsf3x.o",
+        "cmpsf2.o",
+        "divsf3.o",
+        "divsf3x.o",
+        "fixsfdi.o",
+        "fixsfsi.o",
+        "fixunssfsi.o",
+        "floatdisf.o",
+        "floatsisf.o",
+        "floatundisf.o",
+        "gesf2.o",
+        "mulsf3.o",
+        "mulsf3x.o",
+        "negsf2.o",
+        "unordsf2.o",
     ];
     ARITH.contains(&member) || member.starts_with("fp_")
 }
@@ -28,11 +41,19 @@ fn main() {
             .to_string();
         let out = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR"));
         let run = |cmd: &mut Command| {
-            let o = cmd.output().expect("run avr-gcc / avr-ar (binutils-avr, gcc-avr)");
-            assert!(o.status.success(), "{cmd:?} failed: {}", String::from_utf8_lossy(&o.stderr));
+            let o = cmd
+                .output()
+                .expect("run avr-gcc / avr-ar (binutils-avr, gcc-avr)");
+            assert!(
+                o.status.success(),
+                "{cmd:?} failed: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
             String::from_utf8_lossy(&o.stdout).trim().to_string()
         };
-        let libm = run(Command::new("avr-gcc").arg(format!("-mmcu={cpu}")).arg("-print-file-name=libm.a"));
+        let libm = run(Command::new("avr-gcc")
+            .arg(format!("-mmcu={cpu}"))
+            .arg("-print-file-name=libm.a"));
         let dir = out.join("avrfp");
         let _ = fs::remove_dir_all(&dir);
         fs::create_dir_all(&dir).expect("mkdir");
@@ -41,10 +62,18 @@ fn main() {
             .filter(|m| wanted(m))
             .map(str::to_string)
             .collect();
-        run(Command::new("avr-ar").current_dir(&dir).arg("x").arg(&libm).args(&members));
+        run(Command::new("avr-ar")
+            .current_dir(&dir)
+            .arg("x")
+            .arg(&libm)
+            .args(&members));
         let lib = out.join("libavrfp.a");
         let _ = fs::remove_file(&lib);
-        run(Command::new("avr-ar").current_dir(&dir).arg("rcs").arg(&lib).args(&members));
+        run(Command::new("avr-ar")
+            .current_dir(&dir)
+            .arg("rcs")
+            .arg(&lib)
+            .args(&members));
         println!("cargo:rustc-link-search=native={}", out.display());
         println!("cargo:rustc-link-lib=static=avrfp");
     }

@@ -44,19 +44,47 @@ fn main() {
         .collect();
 
     let mut out = String::new();
-    writeln!(out, "/// Samples in the input sequence.\npub const N: usize = {n};").unwrap();
-    writeln!(out, "/// Operand sets per primitive benchmark.\npub const PRIM_N: usize = {PRIM_N};").unwrap();
+    writeln!(
+        out,
+        "/// Samples in the input sequence.\npub const N: usize = {n};"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "/// Operand sets per primitive benchmark.\npub const PRIM_N: usize = {PRIM_N};"
+    )
+    .unwrap();
     type Conv = fn(f64) -> String;
     let types: [(&str, &str, Conv); 5] = [
         ("F32", "u32", |x| format!("{:#010x}", (x as f32).to_bits())),
         ("F64", "u64", |x| format!("{:#018x}", x.to_bits())),
-        ("I16F16", "i32", |x| I16F16::saturating_from_num(x).to_bits().to_string()),
-        ("I4F28", "i32", |x| I4F28::saturating_from_num(x).to_bits().to_string()),
-        ("I4F12", "i16", |x| I4F12::saturating_from_num(x).to_bits().to_string()),
+        ("I16F16", "i32", |x| {
+            I16F16::saturating_from_num(x).to_bits().to_string()
+        }),
+        ("I4F28", "i32", |x| {
+            I4F28::saturating_from_num(x).to_bits().to_string()
+        }),
+        ("I4F12", "i16", |x| {
+            I4F12::saturating_from_num(x).to_bits().to_string()
+        }),
     ];
     for (name, raw, conv) in types {
-        emit(&mut out, &format!("IN_{name}"), raw, 6, &rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>(), conv);
-        emit(&mut out, &format!("PRIM_{name}"), raw, 5, &prims.iter().map(|r| r.to_vec()).collect::<Vec<_>>(), conv);
+        emit(
+            &mut out,
+            &format!("IN_{name}"),
+            raw,
+            6,
+            &rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+            conv,
+        );
+        emit(
+            &mut out,
+            &format!("PRIM_{name}"),
+            raw,
+            5,
+            &prims.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+            conv,
+        );
     }
     let path = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR")).join("inputs.rs");
     fs::write(path, out).expect("write inputs.rs");
@@ -64,10 +92,26 @@ fn main() {
 
 /// One table `[[raw; width]; len]`. On AVR it lives in flash (its own `.progmem.data.*`
 /// section, so unused tables are garbage-collected) and is read with avr-libc's `memcpy_P`.
-fn emit(out: &mut String, name: &str, raw: &str, width: usize, rows: &[Vec<f64>], conv: fn(f64) -> String) {
+fn emit(
+    out: &mut String,
+    name: &str,
+    raw: &str,
+    width: usize,
+    rows: &[Vec<f64>],
+    conv: fn(f64) -> String,
+) {
     let lower = name.to_lowercase();
-    writeln!(out, "#[cfg_attr(target_arch = \"avr\", link_section = \".progmem.data.{lower}\")]").unwrap();
-    writeln!(out, "pub static {name}: [[{raw}; {width}]; {}] = [", rows.len()).unwrap();
+    writeln!(
+        out,
+        "#[cfg_attr(target_arch = \"avr\", link_section = \".progmem.data.{lower}\")]"
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "pub static {name}: [[{raw}; {width}]; {}] = [",
+        rows.len()
+    )
+    .unwrap();
     for r in rows {
         let cells: Vec<String> = r.iter().map(|&x| conv(x)).collect();
         writeln!(out, "    [{}],", cells.join(", ")).unwrap();

@@ -69,7 +69,10 @@ fn parse_log(text: &str) -> (Vec<BTreeMap<String, u64>>, Vec<u32>, bool, bool) {
                 regions.push(m);
             }
             Some("checksum") => {
-                if let Some(h) = w.next().and_then(|h| u32::from_str_radix(h.trim_start_matches("0x"), 16).ok()) {
+                if let Some(h) = w
+                    .next()
+                    .and_then(|h| u32::from_str_radix(h.trim_start_matches("0x"), 16).ok())
+                {
                     sums.push(h);
                 }
             }
@@ -97,7 +100,11 @@ fn main() {
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             let f: Vec<&str> = l.split('\t').collect();
-            let n = |i: usize| f.get(i).and_then(|s| s.trim().parse::<u64>().ok()).unwrap_or(0);
+            let n = |i: usize| {
+                f.get(i)
+                    .and_then(|s| s.trim().parse::<u64>().ok())
+                    .unwrap_or(0)
+            };
             Run {
                 chip: f[0].to_string(),
                 image: f[1].to_string(),
@@ -115,7 +122,10 @@ fn main() {
     let mut crashes: Vec<String> = Vec::new();
     let mut sizes: BTreeMap<(String, String), (u64, u64)> = BTreeMap::new();
     for r in &runs {
-        sizes.insert((r.chip.clone(), format!("{}{}", r.image, r.variant)), (r.flash, r.ram));
+        sizes.insert(
+            (r.chip.clone(), format!("{}{}", r.image, r.variant)),
+            (r.flash, r.ram),
+        );
     }
 
     for r in &runs {
@@ -129,7 +139,10 @@ fn main() {
         let (regions, sums, done, panic) = parse_log(&text);
         let what = format!("{} {}{}", r.chip, r.image, r.variant);
         if regions.len() > host.regions.len() || sums.len() > host.sums.len() {
-            errors.push(format!("{what}: more output than the host expects, see {}", r.log));
+            errors.push(format!(
+                "{what}: more output than the host expects, see {}",
+                r.log
+            ));
             continue;
         }
         // Compare every checksum printed; a configuration's figures count only when its
@@ -162,7 +175,13 @@ fn main() {
             ));
         }
         // Figures: each region minus the last baseline region before it, per iteration.
-        let precision_of = |p: &str| if r.variant.is_empty() { p.to_string() } else { format!("{p}{}", r.variant) };
+        let precision_of = |p: &str| {
+            if r.variant.is_empty() {
+                p.to_string()
+            } else {
+                format!("{p}{}", r.variant)
+            }
+        };
         let mut base: Option<&BTreeMap<String, u64>> = None;
         for (m, l) in regions.iter().zip(&host.regions) {
             if l.kind == Kind::Baseline {
@@ -177,8 +196,13 @@ fn main() {
             let (flash, ram) = match (l.kind, img) {
                 (Kind::Step, Image::Est(_) | Image::Madgwick | Image::Mahony) => {
                     let base_img = format!("base-{}", l.precision.to_lowercase());
-                    match (sizes.get(&(r.chip.clone(), base_img)), sizes.get(&(r.chip.clone(), format!("{}{}", r.image, r.variant)))) {
-                        (Some(b), Some(s)) => (Some(s.0 as i64 - b.0 as i64), Some(s.1 as i64 - b.1 as i64)),
+                    match (
+                        sizes.get(&(r.chip.clone(), base_img)),
+                        sizes.get(&(r.chip.clone(), format!("{}{}", r.image, r.variant))),
+                    ) {
+                        (Some(b), Some(s)) => {
+                            (Some(s.0 as i64 - b.0 as i64), Some(s.1 as i64 - b.1 as i64))
+                        }
                         _ => (None, None),
                     }
                 }
@@ -206,8 +230,23 @@ fn main() {
     let mut csv = String::from("chip,precision,mode,metric,per_step,flash_bytes,ram_bytes\n");
     for r in &rows {
         let opt = |v: Option<i64>| v.map(|v| v.to_string()).unwrap_or_default();
-        let mode = if r.kind == Kind::Prim { format!("prim: {}", r.mode) } else { r.mode.clone() };
-        writeln!(csv, "{},{},{},{},{:.1},{},{}", r.chip, r.precision, mode.replace(',', ";"), r.metric, r.per, opt(r.flash), opt(r.ram)).unwrap();
+        let mode = if r.kind == Kind::Prim {
+            format!("prim: {}", r.mode)
+        } else {
+            r.mode.clone()
+        };
+        writeln!(
+            csv,
+            "{},{},{},{},{:.1},{},{}",
+            r.chip,
+            r.precision,
+            mode.replace(',', ";"),
+            r.metric,
+            r.per,
+            opt(r.flash),
+            opt(r.ram)
+        )
+        .unwrap();
     }
     fs::write(format!("{dir}/cost.csv"), &csv).unwrap_or_else(|e| {
         eprintln!("report: cannot write cost.csv: {e}");
@@ -220,7 +259,10 @@ fn main() {
             eprintln!("  {e}");
         }
         eprintln!("=============================================================");
-        eprintln!("{} checksums compared; docs/COST.md NOT regenerated.", checked);
+        eprintln!(
+            "{} checksums compared; docs/COST.md NOT regenerated.",
+            checked
+        );
         process::exit(1);
     }
     let envtext = fs::read_to_string(format!("{dir}/env.txt")).unwrap_or_default();
@@ -235,12 +277,24 @@ fn main() {
         eprintln!("report: cannot write {md_path}: {e}");
         process::exit(2)
     });
-    println!("report: {} figures, {} checksums equal to the host's; wrote {dir}/cost.csv and {md_path}", rows.len(), checked);
+    println!(
+        "report: {} figures, {} checksums equal to the host's; wrote {dir}/cost.csv and {md_path}",
+        rows.len(),
+        checked
+    );
 }
 
 /// Looks up a figure.
-fn get<'a>(rows: &'a [Row], chip: &str, precision: &str, mode: &str, metric: &str) -> Option<&'a Row> {
-    rows.iter().find(|r| r.chip == chip && r.precision == precision && r.mode == mode && r.metric == metric)
+fn get<'a>(
+    rows: &'a [Row],
+    chip: &str,
+    precision: &str,
+    mode: &str,
+    metric: &str,
+) -> Option<&'a Row> {
+    rows.iter().find(|r| {
+        r.chip == chip && r.precision == precision && r.mode == mode && r.metric == metric
+    })
 }
 
 fn fmt(v: Option<f64>) -> String {
@@ -300,12 +354,24 @@ fn markdown(
     let w = &mut md;
     writeln!(w, "# Cost per update step on FPU-less chips").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "Generated by `mcu/run-cost.sh` (do not edit: rerun it). Every figure below is measured by").unwrap();
-    writeln!(w, "that script from empty target folders; the raw figures are in `target/cost/cost.csv`.").unwrap();
+    writeln!(
+        w,
+        "Generated by `mcu/run-cost.sh` (do not edit: rerun it). Every figure below is measured by"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "that script from empty target folders; the raw figures are in `target/cost/cost.csv`."
+    )
+    .unwrap();
     writeln!(w).unwrap();
     writeln!(w, "    sudo mcu/run-cost.sh        # as root on Debian 12: apt + rustup, builds, runs, writes this file").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "- **Cortex-M0** (thumbv6m-none-eabi): qemu-system-arm `-M microbit` with a TCG plugin").unwrap();
+    writeln!(
+        w,
+        "- **Cortex-M0** (thumbv6m-none-eabi): qemu-system-arm `-M microbit` with a TCG plugin"
+    )
+    .unwrap();
     writeln!(w, "  (`mcu/qemu-m0-plugin`) counting executed instructions exactly and estimating cycles from the").unwrap();
     writeln!(w, "  Cortex-M0 timing table (zero wait states, single-cycle multiplier). `cycles` are that estimate.").unwrap();
     writeln!(w, "- **ATmega328P** (avr-none, `-Zbuild-std=core`): simavr, true cycles (`mcu/simavr-harness`).").unwrap();
@@ -315,21 +381,42 @@ fn markdown(
     writeln!(w, "  `minstret` (instructions).").unwrap();
     writeln!(w).unwrap();
     writeln!(w, "Input: {N} consecutive samples of BROAD trial 01 (`mcu/data`, CC-BY-4.0), converted to each").unwrap();
-    writeln!(w, "type's raw bits on the host. A step figure is the mean over samples 1..{} of one", N - 1).unwrap();
+    writeln!(
+        w,
+        "type's raw bits on the host. A step figure is the mean over samples 1..{} of one",
+        N - 1
+    )
+    .unwrap();
     writeln!(w, "`Estimator::update` (sample 0 initialises the state, untimed), minus the same loop with an empty").unwrap();
     writeln!(w, "step. Primitive figures are per call over 16 operand sets × 4, minus an empty call of the same").unwrap();
     writeln!(w, "shape. Flash and RAM are the growth of the firmware image (`size`: text + data, data + bss) over").unwrap();
     writeln!(w, "the base image of the same type (input table and harness, empty step); the estimator state is").unwrap();
-    writeln!(w, "on the stack, not in them: *AVR stack* is the deepest stack during the timed steps, bytes").unwrap();
+    writeln!(
+        w,
+        "on the stack, not in them: *AVR stack* is the deepest stack during the timed steps, bytes"
+    )
+    .unwrap();
     writeln!(w, "below the stack pointer at the region's start (simavr samples SP after every instruction; the").unwrap();
-    writeln!(w, "ATmega328P has 2,048 B of SRAM). Release profile: opt-level 3, fat LTO, codegen-units 1.").unwrap();
+    writeln!(
+        w,
+        "ATmega328P has 2,048 B of SRAM). Release profile: opt-level 3, fat LTO, codegen-units 1."
+    )
+    .unwrap();
     writeln!(w).unwrap();
     writeln!(w, "Bit-for-bit check: every firmware printed a checksum (FNV-1a over the raw bits of every output)").unwrap();
     writeln!(w, "per configuration; all {checked} printed equal the host build of the same code (`mcu/bench-core`),").unwrap();
-    writeln!(w, "and only configurations whose checksum was printed and equal are reported.").unwrap();
+    writeln!(
+        w,
+        "and only configurations whose checksum was printed and equal are reported."
+    )
+    .unwrap();
     writeln!(w).unwrap();
     if !crashes.is_empty() {
-        writeln!(w, "**Firmware that did not finish** (its later configurations have no figures):").unwrap();
+        writeln!(
+            w,
+            "**Firmware that did not finish** (its later configurations have no figures):"
+        )
+        .unwrap();
         writeln!(w).unwrap();
         for c in crashes {
             writeln!(w, "- {}", c.split("; see ").next().unwrap_or(c)).unwrap();
@@ -371,24 +458,45 @@ fn markdown(
             fmt(rv.map(|r| r.per)),
             fl(m0c),
             fl(a),
-            a.and_then(|r| r.stack).map(|v| v.to_string()).unwrap_or("–".into())
+            a.and_then(|r| r.stack)
+                .map(|v| v.to_string())
+                .unwrap_or("–".into())
         )
         .unwrap();
     }
     writeln!(w).unwrap();
     if bigflash {
-        writeln!(w, "² The image does not fit the ATmega328P's 32 KB of flash: built for the ATmega1284P").unwrap();
+        writeln!(
+            w,
+            "² The image does not fit the ATmega328P's 32 KB of flash: built for the ATmega1284P"
+        )
+        .unwrap();
         writeln!(w, "(`-C target-cpu=atmega1284p`: the same AVR core and instruction timings, 16-bit PC, 128 KB").unwrap();
-        writeln!(w, "of flash, 16 KB of SRAM) and run on simavr's model of it.").unwrap();
+        writeln!(
+            w,
+            "of flash, 16 KB of SRAM) and run on simavr's model of it."
+        )
+        .unwrap();
         writeln!(w).unwrap();
     }
     let bases: Vec<String> = sizes
         .iter()
         .filter(|((_, img), _)| img.starts_with("base-"))
-        .map(|((chip, img), (f, r))| format!("{chip} {img}: {} B flash, {} B RAM", group(*f as i64), group(*r as i64)))
+        .map(|((chip, img), (f, r))| {
+            format!(
+                "{chip} {img}: {} B flash, {} B RAM",
+                group(*f as i64),
+                group(*r as i64)
+            )
+        })
         .collect();
     if !bases.is_empty() {
-        writeln!(w, "Base images (whole image, for reference): {}.", bases.join("; ")).unwrap();
+        writeln!(
+            w,
+            "Base images (whole image, for reference): {}.",
+            bases.join("; ")
+        )
+        .unwrap();
         writeln!(w).unwrap();
     }
 
@@ -397,8 +505,16 @@ fn markdown(
     // --- primitives ---
     writeln!(w, "## Primitives, per call").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "`Scalar::*` are the library's own kernels (what `update` calls); the others are the fixed").unwrap();
-    writeln!(w, "crate's operators, cordic 0.1.5 and the libm crate, side by side.").unwrap();
+    writeln!(
+        w,
+        "`Scalar::*` are the library's own kernels (what `update` calls); the others are the fixed"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "crate's operators, cordic 0.1.5 and the libm crate, side by side."
+    )
+    .unwrap();
     writeln!(w).unwrap();
     writeln!(w, "| type | primitive | M0 cycles (est.) | M0 insns | AVR cycles | AVR cycles, avr-libc float | RV32 insns |").unwrap();
     writeln!(w, "|---|---|---:|---:|---:|---:|---:|").unwrap();
@@ -435,7 +551,10 @@ fn markdown(
     for r in runs {
         *per_chip.entry(&r.chip).or_default() += 1;
     }
-    let list: Vec<String> = per_chip.iter().map(|(c, n)| format!("{c}: {n} images")).collect();
+    let list: Vec<String> = per_chip
+        .iter()
+        .map(|(c, n)| format!("{c}: {n} images"))
+        .collect();
     writeln!(w, "{}.", list.join(", ")).unwrap();
     if !envtext.trim().is_empty() {
         writeln!(w).unwrap();
@@ -449,17 +568,27 @@ fn markdown(
 /// The aims, checked against the figures (the article's algorithm only).
 fn aims(w: &mut String, rows: &[Row]) {
     let q = ["I16F16", "I4F28", "I4F12"];
-    let on = |r: &Row, chip: &str| r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p");
+    let on =
+        |r: &Row, chip: &str| r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p");
     let mut lines = Vec::new();
     for (chip, aim) in [("cortex-m0", 2500.0), ("atmega328p", 12000.0)] {
         let best = rows
             .iter()
-            .filter(|r| r.kind == Kind::Step && on(r, chip) && r.metric == "cycles" && r.mode.starts_with("article"))
+            .filter(|r| {
+                r.kind == Kind::Step
+                    && on(r, chip)
+                    && r.metric == "cycles"
+                    && r.mode.starts_with("article")
+            })
             .filter(|r| q.contains(&r.precision.as_str()))
             .min_by(|a, b| a.per.total_cmp(&b.per));
         let Some(b) = best else { continue };
         let f32_same = rows.iter().find(|r| {
-            r.kind == Kind::Step && on(r, chip) && r.metric == "cycles" && r.mode == b.mode && r.precision == "f32"
+            r.kind == Kind::Step
+                && on(r, chip)
+                && r.metric == "cycles"
+                && r.mode == b.mode
+                && r.precision == "f32"
         });
         let ratio = f32_same.map(|f| f.per / b.per);
         lines.push(format!(
@@ -491,20 +620,44 @@ fn aims(w: &mut String, rows: &[Row]) {
 fn dominates(w: &mut String, rows: &[Row]) {
     writeln!(w, "## What dominates").unwrap();
     writeln!(w).unwrap();
-    writeln!(w, "`Estimator::update` (src/estimator.rs, as measured) calls per step, outside the fallback:").unwrap();
-    writeln!(w, "`normalize3` twice (the accelerometer sample, the blended estimate), `atan2` twice (the").unwrap();
+    writeln!(
+        w,
+        "`Estimator::update` (src/estimator.rs, as measured) calls per step, outside the fallback:"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "`normalize3` twice (the accelerometer sample, the blended estimate), `atan2` twice (the"
+    )
+    .unwrap();
     writeln!(w, "previous angles), `sin_cos` twice (the new angles), `normalize2` twice (the ratios of form A or").unwrap();
-    writeln!(w, "B as numerator and denominator), one `sqrt` (RzGyro) and about eight `mul_s` plus five").unwrap();
+    writeln!(
+        w,
+        "B as numerator and denominator), one `sqrt` (RzGyro) and about eight `mul_s` plus five"
+    )
+    .unwrap();
     writeln!(w, "coefficient multiply-adds. The table puts the measured step beside that sum of the library's own").unwrap();
     writeln!(w, "kernels, measured one by one on the same chip (cycles on M0 and AVR, instructions on RV32);").unwrap();
     writeln!(w, "steps in the Rz≈0 fallback skip the trigonometry, so the sum can exceed the mean step. What the").unwrap();
     writeln!(w, "sum leaves out is the rest of `update`: the coefficient multiply-adds, the checks, the flags.").unwrap();
-    writeln!(w, "For f32 note that libm's `sincosf` reduces and evaluates in f64 (soft double even with").unwrap();
-    writeln!(w, "avr-libc's f32 routines), the largest single cost of the f32 step.").unwrap();
+    writeln!(
+        w,
+        "For f32 note that libm's `sincosf` reduces and evaluates in f64 (soft double even with"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "avr-libc's f32 routines), the largest single cost of the f32 step."
+    )
+    .unwrap();
     writeln!(w).unwrap();
     writeln!(w, "| chip | type | step (article SinTan) | atan2 | sin_cos | sqrt | normalize2 | normalize3 | mul_s | 2·(atan2 + sin_cos + normalize2 + normalize3) + sqrt + 8·mul_s | largest term |").unwrap();
     writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|").unwrap();
-    for (chip, metric) in [("cortex-m0", "cycles"), ("AVR", "cycles"), ("rv32imc", "insns")] {
+    for (chip, metric) in [
+        ("cortex-m0", "cycles"),
+        ("AVR", "cycles"),
+        ("rv32imc", "insns"),
+    ] {
         for p in ["f32", "f64", "I16F16", "I4F28", "I4F12"] {
             let g = |m: &str| {
                 if chip == "AVR" {
@@ -515,20 +668,32 @@ fn dominates(w: &mut String, rows: &[Row]) {
             };
             let step = g("article SinTan");
             let (a, s, sq) = (g("Scalar::atan2"), g("Scalar::sin_cos"), g("Scalar::sqrt"));
-            let (n2, n3, mu) = (g("Scalar::normalize2"), g("Scalar::normalize3"), g("Scalar::mul_s"));
+            let (n2, n3, mu) = (
+                g("Scalar::normalize2"),
+                g("Scalar::normalize3"),
+                g("Scalar::mul_s"),
+            );
             if step.is_none() && a.is_none() {
                 continue;
             }
             let sum = match (a, s, sq, n2, n3, mu) {
-                (Some(a), Some(s), Some(sq), Some(n2), Some(n3), Some(mu)) => Some(2.0 * (a + s + n2 + n3) + sq + 8.0 * mu),
+                (Some(a), Some(s), Some(sq), Some(n2), Some(n3), Some(mu)) => {
+                    Some(2.0 * (a + s + n2 + n3) + sq + 8.0 * mu)
+                }
                 _ => None,
             };
             let share = match (sum, step) {
                 (Some(x), Some(t)) if t > 0.0 => format!(" ({:.0} % of the step)", 100.0 * x / t),
                 _ => String::new(),
             };
-            let terms = [("2·atan2", a.map(|x| 2.0 * x)), ("2·sin_cos", s.map(|x| 2.0 * x)), ("sqrt", sq),
-                ("2·normalize2", n2.map(|x| 2.0 * x)), ("2·normalize3", n3.map(|x| 2.0 * x)), ("8·mul_s", mu.map(|x| 8.0 * x))];
+            let terms = [
+                ("2·atan2", a.map(|x| 2.0 * x)),
+                ("2·sin_cos", s.map(|x| 2.0 * x)),
+                ("sqrt", sq),
+                ("2·normalize2", n2.map(|x| 2.0 * x)),
+                ("2·normalize3", n3.map(|x| 2.0 * x)),
+                ("8·mul_s", mu.map(|x| 8.0 * x)),
+            ];
             let largest = terms
                 .iter()
                 .filter_map(|(n, v)| v.map(|v| (*n, v)))
@@ -538,7 +703,19 @@ fn dominates(w: &mut String, rows: &[Row]) {
                     _ => n.to_string(),
                 })
                 .unwrap_or("–".into());
-            writeln!(w, "| {chip} | {p} | {} | {} | {} | {} | {} | {} | {} | {}{share} | {largest} |", fmt(step), fmt(a), fmt(s), fmt(sq), fmt(n2), fmt(n3), fmt(mu), fmt(sum)).unwrap();
+            writeln!(
+                w,
+                "| {chip} | {p} | {} | {} | {} | {} | {} | {} | {} | {}{share} | {largest} |",
+                fmt(step),
+                fmt(a),
+                fmt(s),
+                fmt(sq),
+                fmt(n2),
+                fmt(n3),
+                fmt(mu),
+                fmt(sum)
+            )
+            .unwrap();
         }
     }
     writeln!(w).unwrap();

@@ -6,7 +6,10 @@ impl Harness for P {
     fn start(&mut self, _: &Label) {}
     fn end(&mut self, _: &Label) {}
     fn checksum(&mut self, l: &Label, sum: u32) {
-        println!("checksum {sum:#010x} {} {} {}", l.precision, l.mode, l.iters);
+        println!(
+            "checksum {sum:#010x} {} {} {}",
+            l.precision, l.mode, l.iters
+        );
     }
 }
 fn main() {

@@ -6,9 +6,27 @@ use inclino::{Config, Estimator, Form, Mode, Scalar, TimeStep};
 /// Add a line here when the library gains a mode.
 pub fn modes() -> [(&'static str, Config); 4] {
     [
-        ("article SinTan", Config { form: Form::SinTan, ..Config::default() }),
-        ("article CotSec", Config { form: Form::CotSec, ..Config::default() }),
-        ("rotation", Config { mode: Mode::Rotation, ..Config::default() }),
+        (
+            "article SinTan",
+            Config {
+                form: Form::SinTan,
+                ..Config::default()
+            },
+        ),
+        (
+            "article CotSec",
+            Config {
+                form: Form::CotSec,
+                ..Config::default()
+            },
+        ),
+        (
+            "rotation",
+            Config {
+                mode: Mode::Rotation,
+                ..Config::default()
+            },
+        ),
         ("Config::rotation()", Config::rotation()),
     ]
 }
@@ -27,12 +45,18 @@ impl<T: Scalar> Stepper<T> for Est<T> {
             | (o.accel_rejected as u32) << 1
             | (o.gyro_rejected as u32) << 2
             | (o.initialized as u32) << 3;
-        StepOut { v: [o.rest[0], o.rest[1], o.rest[2], o.accel_norm], flags }
+        StepOut {
+            v: [o.rest[0], o.rest[1], o.rest[2], o.accel_norm],
+            flags,
+        }
     }
 }
 
 fn build<T: Scalar>(c: &Config) -> Option<Est<T>> {
-    Some(Est { e: Estimator::new(c).ok()?, dt: TimeStep::from_seconds(DT_S).ok()? })
+    Some(Est {
+        e: Estimator::new(c).ok()?,
+        dt: TimeStep::from_seconds(DT_S).ok()?,
+    })
 }
 
 /// Per mode: its timed region, then its checksum (so that a firmware that stops in a later
@@ -47,7 +71,15 @@ pub fn run<P: Prec + Scalar, H: Harness>(h: &mut H) {
             // A configuration the type rejects: an empty region and checksum 0.
             _ => {
                 time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty);
-                h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode: name, iters: 0 }, 0);
+                h.checksum(
+                    &Label {
+                        kind: Kind::Step,
+                        precision: P::NAME,
+                        mode: name,
+                        iters: 0,
+                    },
+                    0,
+                );
             }
         }
     }

@@ -22,10 +22,10 @@ mod inputs {
 }
 pub use inputs::{N, PRIM_N};
 
-#[cfg(feature = "ahrs")]
-mod peers;
 #[cfg(feature = "inclino")]
 mod est;
+#[cfg(feature = "ahrs")]
+mod peers;
 mod prims;
 
 /// Sample period of the input sequence, s (BROAD: 285.714 Hz).
@@ -109,15 +109,37 @@ macro_rules! prec {
         }
     };
 }
-prec!(f32, "f32", IN_F32, PRIM_F32, f32::from_bits, |v, h| h.word(v.to_bits()));
+prec!(f32, "f32", IN_F32, PRIM_F32, f32::from_bits, |v, h| h
+    .word(v.to_bits()));
 prec!(f64, "f64", IN_F64, PRIM_F64, f64::from_bits, |v, h| {
     let b = v.to_bits();
     h.word(b as u32);
     h.word((b >> 32) as u32);
 });
-prec!(I16F16, "I16F16", IN_I16F16, PRIM_I16F16, I16F16::from_bits, |v, h| h.word(v.to_bits() as u32));
-prec!(I4F28, "I4F28", IN_I4F28, PRIM_I4F28, I4F28::from_bits, |v, h| h.word(v.to_bits() as u32));
-prec!(I4F12, "I4F12", IN_I4F12, PRIM_I4F12, I4F12::from_bits, |v, h| h.word(v.to_bits() as u16 as u32));
+prec!(
+    I16F16,
+    "I16F16",
+    IN_I16F16,
+    PRIM_I16F16,
+    I16F16::from_bits,
+    |v, h| h.word(v.to_bits() as u32)
+);
+prec!(
+    I4F28,
+    "I4F28",
+    IN_I4F28,
+    PRIM_I4F28,
+    I4F28::from_bits,
+    |v, h| h.word(v.to_bits() as u32)
+);
+prec!(
+    I4F12,
+    "I4F12",
+    IN_I4F12,
+    PRIM_I4F12,
+    I4F12::from_bits,
+    |v, h| h.word(v.to_bits() as u16 as u32)
+);
 
 /// What a timed region measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -274,7 +296,10 @@ pub struct Empty;
 impl<T: Copy> Stepper<T> for Empty {
     #[inline(always)]
     fn step(&mut self, a: [T; 3], g: [T; 3]) -> StepOut<T> {
-        StepOut { v: [a[0], a[1], a[2], g[0]], flags: 0 }
+        StepOut {
+            v: [a[0], a[1], a[2], g[0]],
+            flags: 0,
+        }
     }
 }
 
@@ -291,15 +316,30 @@ fn steps<P: Prec, S: Stepper<P>>(s: &mut S) {
 }
 
 /// Times a stepper over the sequence after feeding it sample 0 untimed.
-fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, kind: Kind, mode: &'static str, s: &mut S) {
+fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(
+    h: &mut H,
+    kind: Kind,
+    mode: &'static str,
+    s: &mut S,
+) {
     let (a, g) = P::input(0);
     black_box(s.step(a, g));
-    let l = Label { kind, precision: P::NAME, mode, iters: (N - 1) as u32 };
+    let l = Label {
+        kind,
+        precision: P::NAME,
+        mode,
+        iters: (N - 1) as u32,
+    };
     region(h, l, || steps::<P, S>(s));
 }
 
 /// Checksum of a fresh stepper's outputs over the whole sequence, untimed.
-fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, mode: &'static str, s: &mut S, width: usize) {
+fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(
+    h: &mut H,
+    mode: &'static str,
+    s: &mut S,
+    width: usize,
+) {
     let mut f = Fnv::new();
     let mut i = 0;
     while i < N {
@@ -310,10 +350,26 @@ fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(h: &mut H, mode: &'static str
         }
         f.word(o.flags);
         #[cfg(feature = "trace")]
-        h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: i as u32 }, f.0);
+        h.checksum(
+            &Label {
+                kind: Kind::Step,
+                precision: P::NAME,
+                mode,
+                iters: i as u32,
+            },
+            f.0,
+        );
         i += 1;
     }
-    h.checksum(&Label { kind: Kind::Step, precision: P::NAME, mode, iters: N as u32 }, f.0);
+    h.checksum(
+        &Label {
+            kind: Kind::Step,
+            precision: P::NAME,
+            mode,
+            iters: N as u32,
+        },
+        f.0,
+    );
 }
 
 /// The empty-step baseline region, and the checksum of the inputs as read on the target (so

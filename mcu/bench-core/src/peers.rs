@@ -13,8 +13,14 @@ impl<A: Ahrs<f32>> Stepper<f32> for Peer<A> {
         let gyro = Vector3::new(g[0], g[1], g[2]);
         let acc = Vector3::new(a[0], a[1], a[2]);
         match self.0.update_imu(&gyro, &acc) {
-            Ok(q) => StepOut { v: [q.w, q.i, q.j, q.k], flags: 0 },
-            Err(_) => StepOut { v: [0.0; 4], flags: 1 },
+            Ok(q) => StepOut {
+                v: [q.w, q.i, q.j, q.k],
+                flags: 0,
+            },
+            Err(_) => StepOut {
+                v: [0.0; 4],
+                flags: 1,
+            },
         }
     }
 }

@@ -33,10 +33,20 @@ fn prim_loop<P: Prec>(k: fn([P; 5]) -> [P; 2]) {
 
 fn measure<P: Prec, H: Harness>(h: &mut H, kernels: &[Kernel<P>]) {
     let iters = (REPS * PRIM_N) as u32;
-    let l = Label { kind: Kind::Baseline, precision: P::NAME, mode: "empty call", iters };
+    let l = Label {
+        kind: Kind::Baseline,
+        precision: P::NAME,
+        mode: "empty call",
+        iters,
+    };
     region(h, l, || prim_loop::<P>(k_empty::<P>));
     for &(mode, k) in kernels {
-        let l = Label { kind: Kind::Prim, precision: P::NAME, mode, iters };
+        let l = Label {
+            kind: Kind::Prim,
+            precision: P::NAME,
+            mode,
+            iters,
+        };
         region(h, l, || prim_loop::<P>(k));
     }
     for &(mode, k) in kernels {
@@ -48,7 +58,15 @@ fn measure<P: Prec, H: Harness>(h: &mut H, kernels: &[Kernel<P>]) {
             P::mix(b, &mut f);
             j += 1;
         }
-        h.checksum(&Label { kind: Kind::Prim, precision: P::NAME, mode, iters: PRIM_N as u32 }, f.0);
+        h.checksum(
+            &Label {
+                kind: Kind::Prim,
+                precision: P::NAME,
+                mode,
+                iters: PRIM_N as u32,
+            },
+            f.0,
+        );
     }
 }
 
@@ -181,13 +199,16 @@ macro_rules! with_scalar {
 pub fn f32<H: Harness>(h: &mut H) {
     measure::<f32, H>(
         h,
-        with_scalar!(f32, [
-            ("mul (soft float)", kf32::mul),
-            ("div (soft float)", kf32::div),
-            ("libm::sqrtf", kf32::sqrt),
-            ("libm::atan2f", kf32::atan2),
-            ("libm::sincosf", kf32::sin_cos),
-        ]),
+        with_scalar!(
+            f32,
+            [
+                ("mul (soft float)", kf32::mul),
+                ("div (soft float)", kf32::div),
+                ("libm::sqrtf", kf32::sqrt),
+                ("libm::atan2f", kf32::atan2),
+                ("libm::sincosf", kf32::sin_cos),
+            ]
+        ),
     );
 }
 
@@ -195,13 +216,16 @@ pub fn f32<H: Harness>(h: &mut H) {
 pub fn f64<H: Harness>(h: &mut H) {
     measure::<f64, H>(
         h,
-        with_scalar!(f64, [
-            ("mul (soft float)", kf64::mul),
-            ("div (soft float)", kf64::div),
-            ("libm::sqrt", kf64::sqrt),
-            ("libm::atan2", kf64::atan2),
-            ("libm::sincos", kf64::sin_cos),
-        ]),
+        with_scalar!(
+            f64,
+            [
+                ("mul (soft float)", kf64::mul),
+                ("div (soft float)", kf64::div),
+                ("libm::sqrt", kf64::sqrt),
+                ("libm::atan2", kf64::atan2),
+                ("libm::sincos", kf64::sin_cos),
+            ]
+        ),
     );
 }
 
@@ -211,14 +235,17 @@ macro_rules! fixed_set {
         pub fn $f<H: Harness>(h: &mut H) {
             measure::<$t, H>(
                 h,
-                with_scalar!($t, [
-                    ("mul (fixed *)", $m::mul),
-                    ("div (fixed /)", $m::div),
-                    ("fixed sqrt", $m::sqrt),
-                    ("cordic::sqrt", $m::cordic_sqrt),
-                    ("cordic::atan2", $m::cordic_atan2),
-                    ("cordic::sin_cos", $m::cordic_sin_cos),
-                ]),
+                with_scalar!(
+                    $t,
+                    [
+                        ("mul (fixed *)", $m::mul),
+                        ("div (fixed /)", $m::div),
+                        ("fixed sqrt", $m::sqrt),
+                        ("cordic::sqrt", $m::cordic_sqrt),
+                        ("cordic::atan2", $m::cordic_atan2),
+                        ("cordic::sin_cos", $m::cordic_sin_cos),
+                    ]
+                ),
             )
         }
     };

@@ -38,7 +38,11 @@ impl Write for Uart {
 }
 /// qemu virt: sifive_test device at 0x10_0000 ends the simulation.
 fn exit(code: u32) -> ! {
-    let v = if code == 0 { 0x5555 } else { (code << 16) | 0x3333 };
+    let v = if code == 0 {
+        0x5555
+    } else {
+        (code << 16) | 0x3333
+    };
     // SAFETY: the test device's register on qemu virt.
     unsafe { core::ptr::write_volatile(0x10_0000 as *mut u32, v) };
     loop {}
