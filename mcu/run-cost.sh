@@ -35,8 +35,8 @@ if [ "${SKIP_INSTALL:-0}" != 1 ]; then
         . "$HOME/.cargo/env"
     fi
     say "rustup targets and rust-src"
-    rustup target add thumbv6m-none-eabi riscv32imc-unknown-none-elf >/dev/null 2>&1
-    rustup component add rust-src >/dev/null 2>&1
+    rustup target add thumbv6m-none-eabi riscv32imc-unknown-none-elf >/dev/null
+    rustup component add rust-src >/dev/null
 fi
 
 # The figures must all come from one state of the sources (checked again at the end).
