@@ -253,18 +253,6 @@ fn main() {
         process::exit(2)
     });
 
-    if !errors.is_empty() {
-        eprintln!("\n==================== COST HARNESS FAILED ====================");
-        for e in &errors {
-            eprintln!("  {e}");
-        }
-        eprintln!("=============================================================");
-        eprintln!(
-            "{} checksums compared; docs/COST.md NOT regenerated.",
-            checked
-        );
-        process::exit(1);
-    }
     let envtext = fs::read_to_string(format!("{dir}/env.txt")).unwrap_or_default();
     if !crashes.is_empty() {
         eprintln!("\n!!!!!!!!!! FIRMWARE THAT DID NOT FINISH (listed in the report) !!!!!!!!!!");
@@ -272,11 +260,22 @@ fn main() {
             eprintln!("  {c}");
         }
     }
-    let md = markdown(&rows, &runs, &sizes, checked, &envtext, &crashes);
+    let md = markdown(&rows, &runs, &sizes, checked, &envtext, &crashes, &errors);
     fs::write(md_path, md).unwrap_or_else(|e| {
         eprintln!("report: cannot write {md_path}: {e}");
         process::exit(2)
     });
+    if !errors.is_empty() {
+        eprintln!("\n==================== COST HARNESS FAILED ====================");
+        for e in &errors {
+            eprintln!("  {e}");
+        }
+        eprintln!("=============================================================");
+        eprintln!(
+            "{checked} checksums compared; the failures are listed in {md_path}, without figures."
+        );
+        process::exit(1);
+    }
     println!(
         "report: {} figures, {} checksums equal to the host's; wrote {dir}/cost.csv and {md_path}",
         rows.len(),
@@ -349,6 +348,7 @@ fn markdown(
     checked: usize,
     envtext: &str,
     crashes: &[String],
+    errors: &[String],
 ) -> String {
     let mut md = String::new();
     let w = &mut md;
@@ -404,12 +404,26 @@ fn markdown(
     .unwrap();
     writeln!(w).unwrap();
     writeln!(w, "Bit-for-bit check: every firmware printed a checksum (FNV-1a over the raw bits of every output)").unwrap();
-    writeln!(w, "per configuration; all {checked} printed equal the host build of the same code (`mcu/bench-core`),").unwrap();
     writeln!(
         w,
-        "and only configurations whose checksum was printed and equal are reported."
+        "per configuration ({checked} in all), compared with the host build of the same code (`mcu/bench-core`);"
     )
     .unwrap();
+    writeln!(
+        w,
+        "only configurations whose checksum was printed and equal to the host's are reported."
+    )
+    .unwrap();
+    writeln!(w).unwrap();
+    if errors.is_empty() {
+        writeln!(w, "All printed checksums equal the host's.").unwrap();
+    } else {
+        writeln!(w, "**FAILED: the target computed other bits than the host** (no figures for these; the script exits with status 1):").unwrap();
+        writeln!(w).unwrap();
+        for e in errors {
+            writeln!(w, "- {}", e.split(", see ").next().unwrap_or(e)).unwrap();
+        }
+    }
     writeln!(w).unwrap();
     if !crashes.is_empty() {
         writeln!(
