@@ -4,8 +4,9 @@
 //! - I4F12 (`atan2_i16`, frac 12): every `y` (all 65 536) for each `x` in: all |x| <= 512,
 //!   every 61st value over the whole range, and the edge values (0, +-1, powers of two +-2,
 //!   MIN, MAX): 2 138 `x` values, 140 million pairs. The full 2^32 sweep is
-//!   `atan2_i16_all_pairs` (ignored: about 10 minutes on 2 cores for both states; last run,
-//!   `u16` state: max 0.6803 LSB, RMS 0.2971 LSB over all 4 294 967 296 pairs).
+//!   `atan2_i16_all_pairs` (ignored: about 4 minutes on 2 cores for both states; last run,
+//!   over all 4 294 967 296 pairs: `u16` state max 0.6803 LSB, RMS 0.2971 LSB; `u32` state
+//!   max 0.6293 LSB, RMS 0.2968 LSB).
 //!   Both CORDIC states of `atan2_i16` (`u16` on AVR, `u32` elsewhere) run every sweep.
 //!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
 //! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
@@ -223,7 +224,7 @@ fn exact_values_i16(atan2_i16: Atan2I16) {
     }
 }
 
-/// Every one of the 2^32 (y, x) pairs for I4F12, both CORDIC states. About 10 minutes on 2
+/// Every one of the 2^32 (y, x) pairs for I4F12, both CORDIC states. About 4 minutes on 2
 /// cores: run with
 /// `cargo test --test qmath_atan2 -- --ignored --nocapture` (test profile: overflow checks on).
 #[test]
