@@ -8,8 +8,11 @@
 //!   over all 4 294 967 296 pairs: `u16` state max 0.6803 LSB, RMS 0.2971 LSB; `u32` state
 //!   max 0.6293 LSB, RMS 0.2968 LSB).
 //!   Both CORDIC states of `atan2_i16` (`u16` on AVR, `u32` elsewhere) run every sweep.
-//!   The other `frac` 8..=13 run the same sweep on every 7th `x`.
-//! - I16F16, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
+//! - I6F10 (`atan2_i16`, frac 10): the same sweep as I4F12 (same `x` set, all `y`, both
+//!   states); its full 2^32 sweep is `atan2_i6f10_all_pairs` (ignored, as long; last run:
+//!   see `docs/TRIG.md`).
+//! - The other `frac` 8..=13 run the I4F12 sweep on every 7th `x`.
+//! - I16F16, I8F24, I4F28, I3F29 (`atan2_i32`): a polar grid (4 per octave radii from 1 to 2^31,
 //!   4 096 angles each), 1 000 000 seeded full-range pairs, 1 000 000 seeded pairs of random
 //!   magnitude, the exact axes and diagonals at every edge magnitude, all pairs with
 //!   |x|, |y| <= 48 (near the origin), the +-pi cut (x < 0, |y| <= 8), the edge-value grid
@@ -70,6 +73,11 @@ fn atan2_i16f16() {
 }
 
 #[test]
+fn atan2_i8f24() {
+    check_i32(24, bounds::ATAN2_I8F24);
+}
+
+#[test]
 fn atan2_i4f28() {
     check_i32(28, bounds::ATAN2_I4F28);
 }
@@ -117,7 +125,7 @@ fn atan2_i32_is_odd_in_y() {
         if y == i32::MIN || y == 0 {
             continue;
         }
-        for frac in [16, 28, 29] {
+        for frac in [16, 24, 28, 29] {
             assert_eq!(atan2_i32(-y, x, frac), -atan2_i32(y, x, frac), "({y}, {x})");
         }
     }
@@ -177,6 +185,14 @@ fn atan2_i4f12_all_y() {
 }
 
 #[test]
+fn atan2_i6f10_all_y() {
+    let xs = atan2_x_set_i16(1);
+    for v in VARIANTS_I16 {
+        sweep_i16(&xs, 10, v).check(bounds::ATAN2_I6F10, 10);
+    }
+}
+
+#[test]
 fn atan2_i16_public_is_one_of_the_variants() {
     let wide = !cfg!(target_arch = "avr");
     let mut g = Lcg(5);
@@ -188,6 +204,12 @@ fn atan2_i16_public_is_one_of_the_variants() {
             __atan2_i16_narrow(y, x, 12)
         };
         assert_eq!(atan2_i16(y, x, 12), want);
+        let want = if wide {
+            __atan2_i16_wide(y, x, 10)
+        } else {
+            __atan2_i16_narrow(y, x, 10)
+        };
+        assert_eq!(atan2_i16(y, x, 10), want);
     }
 }
 
@@ -233,5 +255,17 @@ fn atan2_i16_all_pairs() {
     let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
     for v in VARIANTS_I16 {
         sweep_i16(&xs, 12, v).check(bounds::ATAN2_I4F12, 12);
+    }
+}
+
+/// [`atan2_i16_all_pairs`] for I6F10 (frac 10): every one of the 2^32 pairs, both states.
+/// About 4 minutes on 2 cores:
+/// `cargo test --test qmath_atan2 atan2_i6f10_all_pairs -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn atan2_i6f10_all_pairs() {
+    let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
+    for v in VARIANTS_I16 {
+        sweep_i16(&xs, 10, v).check(bounds::ATAN2_I6F10, 10);
     }
 }

@@ -320,17 +320,23 @@ pub fn atan2_x_set_i16(stride: usize) -> Vec<i16> {
 /// `qmath_cordic` asserts that the measurement prints exactly these (to 0.01 LSB).
 pub const CORDIC: &[(&str, &str, f64, f64, u64, u64)] = &[
     ("atan2", "I16F16", 12.71, 2.99, 18_335, 266_067),
+    ("atan2", "I8F24", 14.97, 3.19, 42_172, 266_073),
     ("atan2", "I4F28", 12.93, 2.93, 70_366, 266_062),
     ("atan2", "I3F29", 11.78, 2.83, 90_214, 266_073),
     ("atan2", "I4F12", 9.67, 2.67, 3_482_070, 6_684_672),
+    ("atan2", "I6F10", 9.15, 2.52, 2_805_483, 6_684_672),
     ("sin_cos", "I16F16", 17.97, 3.08, 0, 214_240),
+    ("sin_cos", "I8F24", 25.76, 4.05, 0, 210_734),
     ("sin_cos", "I4F28", 24.36, 4.49, 0, 210_442),
     ("sin_cos", "I3F29", 22.23, 4.08, 0, 210_372),
     ("sin_cos", "I4F12", 13.57, 2.82, 0, 65_536),
+    ("sin_cos", "I6F10", 18.28, 4.66, 0, 65_536),
     ("sqrt", "I16F16", 80.97, 9.48, 16_072, 128_278),
+    ("sqrt", "I8F24", 1301.39, 152.32, 16_122, 128_212),
     ("sqrt", "I4F28", 5206.53, 607.46, 16_103, 128_249),
     ("sqrt", "I3F29", 9596.53, 1222.50, 24_509, 128_261),
     ("sqrt", "I4F12", 19.50, 0.62, 16_384, 32_768),
+    ("sqrt", "I6F10", 9.75, 0.48, 16_384, 32_768),
 ];
 
 /// Rounds up to 0.01 (the published figures are measured values rounded up).
@@ -350,21 +356,29 @@ pub fn readme_table() -> String {
     use inclino::qmath::bounds as b;
     let rows: &[(&str, &str, u32, ErrorBound, &str)] = &[
         ("atan2", "I16F16", 16, b::ATAN2_I16F16, "rad"),
+        ("atan2", "I8F24", 24, b::ATAN2_I8F24, "rad"),
         ("atan2", "I4F28", 28, b::ATAN2_I4F28, "rad"),
         ("atan2", "I3F29", 29, b::ATAN2_I3F29, "rad"),
         ("atan2", "I4F12", 12, b::ATAN2_I4F12, "rad"),
+        ("atan2", "I6F10", 10, b::ATAN2_I6F10, "rad"),
         ("sin_cos", "I16F16", 16, b::SIN_COS_I16F16, ""),
+        ("sin_cos", "I8F24", 24, b::SIN_COS_I8F24, ""),
         ("sin_cos", "I4F28", 28, b::SIN_COS_I4F28, ""),
         ("sin_cos", "I3F29", 29, b::SIN_COS_I3F29, ""),
         ("sin_cos", "I4F12", 12, b::SIN_COS_I4F12, ""),
+        ("sin_cos", "I6F10", 10, b::SIN_COS_I6F10, ""),
         ("sqrt", "I16F16", 16, b::SQRT_I32, ""),
+        ("sqrt", "I8F24", 24, b::SQRT_I32, ""),
         ("sqrt", "I4F28", 28, b::SQRT_I32, ""),
         ("sqrt", "I3F29", 29, b::SQRT_I32, ""),
         ("sqrt", "I4F12", 12, b::SQRT_I16, ""),
+        ("sqrt", "I6F10", 10, b::SQRT_I16, ""),
         ("rsqrt, x in [0.25, 2]", "I16F16", 16, b::RSQRT_I16F16, ""),
+        ("rsqrt, x in [0.25, 2]", "I8F24", 24, b::RSQRT_I8F24, ""),
         ("rsqrt, x in [0.25, 2]", "I4F28", 28, b::RSQRT_I4F28, ""),
         ("rsqrt, x in [0.25, 2]", "I3F29", 29, b::RSQRT_I3F29, ""),
         ("rsqrt, x in [0.25, 2]", "I4F12", 12, b::RSQRT_I4F12, ""),
+        ("rsqrt, x in [0.25, 2]", "I6F10", 10, b::RSQRT_I6F10, ""),
     ];
     let mut s = String::new();
     s.push_str("| Kernel | Format | Max error (LSB) | RMS error (LSB) | Max error | cordic 0.1.5: max / RMS (LSB), inputs that panic |\n");

@@ -3,12 +3,14 @@
 //!
 //! Grids: the light variants of the accuracy grids (`qmath_common.rs`), because every
 //! cordic call runs inside `catch_unwind` and a panic costs microseconds:
-//! - atan2: `atan2_grid_i32(frac, light)` for I16F16, I4F28, I3F29 (266 117 pairs); for
-//!   I4F12 all 65 536 `y` for every 21st `x` of the `atan2_i16` set (102 `x`, 6.7 M pairs).
+//! - atan2: `atan2_grid_i32(frac, light)` for I16F16, I8F24, I4F28, I3F29 (266 117
+//!   pairs); for I4F12 and I6F10 all 65 536 `y` for every 21st `x` of the `atan2_i16` set
+//!   (102 `x`, 6.7 M pairs).
 //!   (0, 0) is left out on both sides: cordic returns pi/2 there, we return 0.
 //! - sin_cos: `sincos_grid_i32(frac, light, false)` (angles within [-8 pi, 8 pi]: cordic
-//!   reduces the range by subtracting pi in a loop) and all 65 536 I4F12 angles.
-//! - sqrt: `sqrt_grid_i32(frac, light)` (126 000 values) and all 32 768 I4F12 values >= 0.
+//!   reduces the range by subtracting pi in a loop) and all 65 536 I4F12 / I6F10 angles.
+//! - sqrt: `sqrt_grid_i32(frac, light)` (126 000 values) and all 32 768 I4F12 / I6F10
+//!   values >= 0.
 //!
 //! Errors are in LSB against f64 over the inputs on which cordic returned; panics counted.
 // Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
@@ -19,7 +21,7 @@ mod common;
 
 use common::*;
 use cordic::CordicNumber;
-use fixed::types::{I16F16, I3F29, I4F12, I4F28};
+use fixed::types::{I16F16, I3F29, I4F28, I6F10, I8F24};
 use fixed::{FixedI16, FixedI32};
 use inclino::qmath::{atan2_i16, atan2_i32, sin_cos_i16, sin_cos_i32, sqrt_i16, sqrt_i32};
 use std::cell::Cell;
@@ -155,6 +157,12 @@ fn cordic_atan2_i16f16() {
 }
 
 #[test]
+fn cordic_atan2_i8f24() {
+    let s = atan2_cmp_i32::<fixed::types::extra::U24>(24, "I8F24");
+    s.assert_ours_better();
+}
+
+#[test]
 fn cordic_atan2_i4f28() {
     let s = atan2_cmp_i32::<fixed::types::extra::U28>(28, "I4F28");
     s.assert_ours_better();
@@ -166,24 +174,22 @@ fn cordic_atan2_i3f29() {
     s.assert_ours_better();
 }
 
-#[test]
-fn cordic_atan2_i4f12() {
+fn atan2_cmp_i16<F>(frac: u32, name: &str) -> Side
+where
+    FixedI16<F>: CordicNumber,
+{
     install_hook();
-    let mut side = Side::new("atan2 I4F12");
-    let k = scale(12);
+    let mut side = Side::new(&format!("atan2 {name}"));
+    let k = scale(frac);
     for x in atan2_x_set_i16(21) {
         for y in i16::MIN..=i16::MAX {
-            let exact = if x == 0 && y == 0 {
-                0.0
-            } else {
-                (y as f64).atan2(x as f64) * k
-            };
             if x == 0 && y == 0 {
-                continue;
+                continue; // cordic returns pi/2 there; excluded from both sides
             }
-            let ours = atan2_i16(y, x, 12);
+            let exact = (y as f64).atan2(x as f64) * k;
+            let ours = atan2_i16(y, x, frac);
             side.ours.add(ours as f64 - exact, || format!("({y}, {x})"));
-            let (fy, fx) = (I4F12::from_bits(y), I4F12::from_bits(x));
+            let (fy, fx) = (FixedI16::<F>::from_bits(y), FixedI16::<F>::from_bits(x));
             match probe(|| cordic::atan2(fy, fx)) {
                 Some(r) => side
                     .theirs
@@ -192,8 +198,18 @@ fn cordic_atan2_i4f12() {
             }
         }
     }
-    side.report(12);
-    side.assert_ours_better();
+    side.report(frac);
+    side
+}
+
+#[test]
+fn cordic_atan2_i4f12() {
+    atan2_cmp_i16::<fixed::types::extra::U12>(12, "I4F12").assert_ours_better();
+}
+
+#[test]
+fn cordic_atan2_i6f10() {
+    atan2_cmp_i16::<fixed::types::extra::U10>(10, "I6F10").assert_ours_better();
 }
 
 /// cordic's atan2 computes atan(y / x): the division overflows (a panic with overflow
@@ -239,6 +255,22 @@ fn cordic_atan2_overflows() {
         probe(|| cordic::atan2(y, x)).is_none(),
         "cordic I4F28 atan2 did not panic"
     );
+
+    // I8F24: |y/x| >= 128; I6F10: |y/x| >= 32. Ours returns the angle for both.
+    let (y, x) = (I8F24::from_num(1), I8F24::from_num(1.0 / 256.0));
+    assert!(
+        probe(|| cordic::atan2(y, x)).is_none(),
+        "cordic I8F24 atan2 did not panic"
+    );
+    let ours = atan2_i32(y.to_bits(), x.to_bits(), 24) as f64 / scale(24);
+    assert!((ours - 256f64.atan()).abs() < 2.0 * ulp(24));
+    let (y, x) = (I6F10::from_num(1), I6F10::from_num(1.0 / 64.0));
+    assert!(
+        probe(|| cordic::atan2(y, x)).is_none(),
+        "cordic I6F10 atan2 did not panic"
+    );
+    let ours = atan2_i16(y.to_bits(), x.to_bits(), 10) as f64 / scale(10);
+    assert!((ours - 64f64.atan()).abs() < 2.0 * ulp(10));
 }
 
 // ------------------------------------------------------------------------------------------
@@ -279,6 +311,11 @@ fn cordic_sin_cos_i16f16() {
 }
 
 #[test]
+fn cordic_sin_cos_i8f24() {
+    sincos_cmp_i32::<fixed::types::extra::U24>(24, "I8F24").assert_ours_better();
+}
+
+#[test]
 fn cordic_sin_cos_i4f28() {
     sincos_cmp_i32::<fixed::types::extra::U28>(28, "I4F28").assert_ours_better();
 }
@@ -288,18 +325,20 @@ fn cordic_sin_cos_i3f29() {
     sincos_cmp_i32::<fixed::types::extra::U29>(29, "I3F29").assert_ours_better();
 }
 
-#[test]
-fn cordic_sin_cos_i4f12() {
+fn sincos_cmp_i16<F>(frac: u32, name: &str) -> Side
+where
+    FixedI16<F>: CordicNumber,
+{
     install_hook();
-    let mut side = Side::new("sin_cos I4F12");
-    let k = scale(12);
+    let mut side = Side::new(&format!("sin_cos {name}"));
+    let k = scale(frac);
     for a in i16::MIN..=i16::MAX {
         let t = a as f64 / k;
         let (es, ec) = (t.sin() * k, t.cos() * k);
-        let (s, c) = sin_cos_i16(a, 12);
+        let (s, c) = sin_cos_i16(a, frac);
         side.ours.add(s as f64 - es, || format!("sin({a})"));
         side.ours.add(c as f64 - ec, || format!("cos({a})"));
-        let fa = FixedI16::<fixed::types::extra::U12>::from_bits(a);
+        let fa = FixedI16::<F>::from_bits(a);
         match probe(|| cordic::sin_cos(fa)) {
             Some((s, c)) => {
                 side.theirs
@@ -310,8 +349,18 @@ fn cordic_sin_cos_i4f12() {
             None => side.panic(format!("angle={a}")),
         }
     }
-    side.report(12);
-    side.assert_ours_better();
+    side.report(frac);
+    side
+}
+
+#[test]
+fn cordic_sin_cos_i4f12() {
+    sincos_cmp_i16::<fixed::types::extra::U12>(12, "I4F12").assert_ours_better();
+}
+
+#[test]
+fn cordic_sin_cos_i6f10() {
+    sincos_cmp_i16::<fixed::types::extra::U10>(10, "I6F10").assert_ours_better();
 }
 
 // ------------------------------------------------------------------------------------------
@@ -350,6 +399,11 @@ fn cordic_sqrt_i16f16() {
 }
 
 #[test]
+fn cordic_sqrt_i8f24() {
+    sqrt_cmp_i32::<fixed::types::extra::U24>(24, "I8F24").assert_ours_better();
+}
+
+#[test]
 fn cordic_sqrt_i4f28() {
     sqrt_cmp_i32::<fixed::types::extra::U28>(28, "I4F28").assert_ours_better();
 }
@@ -359,16 +413,18 @@ fn cordic_sqrt_i3f29() {
     sqrt_cmp_i32::<fixed::types::extra::U29>(29, "I3F29").assert_ours_better();
 }
 
-#[test]
-fn cordic_sqrt_i4f12() {
+fn sqrt_cmp_i16<F>(frac: u32, name: &str) -> Side
+where
+    FixedI16<F>: CordicNumber,
+{
     install_hook();
-    let mut side = Side::new("sqrt I4F12");
-    let k = scale(12);
+    let mut side = Side::new(&format!("sqrt {name}"));
+    let k = scale(frac);
     for x in 0..=i16::MAX {
         let exact = (x as f64 * k).sqrt();
         side.ours
-            .add(sqrt_i16(x, 12) as f64 - exact, || format!("sqrt({x})"));
-        let fx = I4F12::from_bits(x);
+            .add(sqrt_i16(x, frac) as f64 - exact, || format!("sqrt({x})"));
+        let fx = FixedI16::<F>::from_bits(x);
         match probe(|| cordic::sqrt(fx)) {
             Some(r) => side
                 .theirs
@@ -376,6 +432,16 @@ fn cordic_sqrt_i4f12() {
             None => side.panic(format!("x={x}")),
         }
     }
-    side.report(12);
-    side.assert_ours_better();
+    side.report(frac);
+    side
+}
+
+#[test]
+fn cordic_sqrt_i4f12() {
+    sqrt_cmp_i16::<fixed::types::extra::U12>(12, "I4F12").assert_ours_better();
+}
+
+#[test]
+fn cordic_sqrt_i6f10() {
+    sqrt_cmp_i16::<fixed::types::extra::U10>(10, "I6F10").assert_ours_better();
 }

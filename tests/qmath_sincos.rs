@@ -2,8 +2,8 @@
 //!
 //! Coverage (overflow checks on):
 //! - `sin_cos_i16`: every one of the 65 536 angles, for every `frac` in 8..=13 (I4F12 is
-//!   frac 12). Also checks |sin|, |cos| <= 1.0 and sin^2 + cos^2 within 4 LSB of 1.
-//! - `sin_cos_i32` for I16F16, I4F28, I3F29: 1 100 000 evenly spaced raw angles over
+//!   frac 12, I6F10 frac 10). Also checks |sin|, |cos| <= 1.0 and sin^2 + cos^2 within 4 LSB of 1.
+//! - `sin_cos_i32` for I16F16, I8F24, I4F28, I3F29: 1 100 000 evenly spaced raw angles over
 //!   [-8 pi, 8 pi] (every 3rd for frac 16) or over the whole i32 range where it is smaller
 //!   (+-8 rad, +-4 rad for frac 28, 29); 1 000 000 seeded full-range bit patterns; every multiple of pi/4
 //!   that the format holds, +-3 LSB around each; the edge values (0, +-1, powers of two +-2,
@@ -50,6 +50,11 @@ fn sin_cos_i16f16() {
 }
 
 #[test]
+fn sin_cos_i8f24() {
+    check_i32(24, bounds::SIN_COS_I8F24);
+}
+
+#[test]
 fn sin_cos_i4f28() {
     check_i32(28, bounds::SIN_COS_I4F28);
 }
@@ -82,7 +87,7 @@ fn sin_cos_i32_is_odd_even() {
         if a == i32::MIN {
             continue;
         }
-        for frac in [16, 28, 29] {
+        for frac in [16, 24, 28, 29] {
             let (s, c) = sin_cos_i32(a, frac);
             let (sn, cn) = sin_cos_i32(-a, frac);
             assert_eq!((sn, cn), (-s, c), "angle {a}, frac {frac}");
@@ -115,6 +120,11 @@ fn exhaustive_i16(frac: u32) -> Stats {
 #[test]
 fn sin_cos_i4f12_exhaustive() {
     exhaustive_i16(12).check(bounds::SIN_COS_I4F12, 12);
+}
+
+#[test]
+fn sin_cos_i6f10_exhaustive() {
+    exhaustive_i16(10).check(bounds::SIN_COS_I6F10, 10);
 }
 
 #[test]

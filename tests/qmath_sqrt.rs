@@ -1,11 +1,12 @@
 //! `sqrt_*` and `rsqrt_*` against f64.
 //!
 //! Coverage (overflow checks on):
-//! - 16-bit: every one of the 65 536 inputs, for every `frac` in 8..=13 (I4F12 is 12).
-//! - 32-bit (frac 16, 28, 29, and every other frac in 16..=29 lighter): all x in 0..2^20,
+//! - 16-bit: every one of the 65 536 inputs, for every `frac` in 8..=13 (I4F12 is 12,
+//!   I6F10 is 10).
+//! - 32-bit (frac 16, 24, 28, 29, and every other frac in 16..=29 lighter): all x in 0..2^20,
 //!   1 000 000 seeded full-range and 1 000 000 random-magnitude patterns, the edge values,
 //!   and for rsqrt the whole hot range x in [0.25, 2] (every raw value for frac 16, about
-//!   1 000 000 evenly spaced for frac 28, 29). Negative inputs are checked for the documented
+//!   1 000 000 evenly spaced for frac 24, 28, 29). Negative inputs are checked for the documented
 //!   0 / MAX results.
 //!
 //! rsqrt's "exact" value is `min(2^(1.5 frac) / sqrt(x), MAX)`, the saturated result.
@@ -82,6 +83,11 @@ fn sqrt_rsqrt_i16f16() {
 }
 
 #[test]
+fn sqrt_rsqrt_i8f24() {
+    check_i32(24, bounds::RSQRT_I8F24);
+}
+
+#[test]
 fn sqrt_rsqrt_i4f28() {
     check_i32(28, bounds::RSQRT_I4F28);
 }
@@ -151,6 +157,14 @@ fn sqrt_rsqrt_i4f12_exhaustive() {
     sq.check(bounds::SQRT_I16, 12);
     rs.check(bounds::RSQRT_I16_ALL_X, 12);
     hot.check(bounds::RSQRT_I4F12, 12);
+}
+
+#[test]
+fn sqrt_rsqrt_i6f10_exhaustive() {
+    let (sq, rs, hot) = exhaustive_i16(10);
+    sq.check(bounds::SQRT_I16, 10);
+    rs.check(bounds::RSQRT_I16_ALL_X, 10);
+    hot.check(bounds::RSQRT_I6F10, 10);
 }
 
 #[test]

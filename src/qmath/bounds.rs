@@ -20,6 +20,11 @@ pub const ATAN2_I16F16: ErrorBound = ErrorBound {
     max_lsb: 0.64,
     rms_lsb: 0.3,
 };
+/// `atan2_i32`, I8F24.
+pub const ATAN2_I8F24: ErrorBound = ErrorBound {
+    max_lsb: 0.64,
+    rms_lsb: 0.3,
+};
 /// `atan2_i32`, I4F28.
 pub const ATAN2_I4F28: ErrorBound = ErrorBound {
     max_lsb: 0.89,
@@ -36,8 +41,19 @@ pub const ATAN2_I4F12: ErrorBound = ErrorBound {
     max_lsb: 0.69,
     rms_lsb: 0.3,
 };
+/// `atan2_i16`, I6F10: the max is that of the full 2^32 sweep (the ignored test
+/// `atan2_i6f10_all_pairs`, 0.6362 LSB), above the default sweep's (0.6349 LSB).
+pub const ATAN2_I6F10: ErrorBound = ErrorBound {
+    max_lsb: 0.64,
+    rms_lsb: 0.3,
+};
 /// `sin_cos_i32`, I16F16 (sine and cosine together).
 pub const SIN_COS_I16F16: ErrorBound = ErrorBound {
+    max_lsb: 0.54,
+    rms_lsb: 0.29,
+};
+/// `sin_cos_i32`, I8F24.
+pub const SIN_COS_I8F24: ErrorBound = ErrorBound {
     max_lsb: 0.54,
     rms_lsb: 0.29,
 };
@@ -56,6 +72,11 @@ pub const SIN_COS_I4F12: ErrorBound = ErrorBound {
     max_lsb: 0.53,
     rms_lsb: 0.29,
 };
+/// `sin_cos_i16`, I6F10.
+pub const SIN_COS_I6F10: ErrorBound = ErrorBound {
+    max_lsb: 0.53,
+    rms_lsb: 0.29,
+};
 /// `sqrt_i32`, every `frac` in 16..=29 (correctly rounded).
 pub const SQRT_I32: ErrorBound = ErrorBound {
     max_lsb: 0.5,
@@ -71,6 +92,11 @@ pub const RSQRT_I16F16: ErrorBound = ErrorBound {
     max_lsb: 0.51,
     rms_lsb: 0.29,
 };
+/// `rsqrt_i32`, I8F24, `x` in [0.25, 2].
+pub const RSQRT_I8F24: ErrorBound = ErrorBound {
+    max_lsb: 0.52,
+    rms_lsb: 0.29,
+};
 /// `rsqrt_i32`, I4F28, `x` in [0.25, 2].
 pub const RSQRT_I4F28: ErrorBound = ErrorBound {
     max_lsb: 0.77,
@@ -84,6 +110,11 @@ pub const RSQRT_I3F29: ErrorBound = ErrorBound {
 /// `rsqrt_i16`, I4F12, `x` in [0.25, 2].
 pub const RSQRT_I4F12: ErrorBound = ErrorBound {
     max_lsb: 0.63,
+    rms_lsb: 0.3,
+};
+/// `rsqrt_i16`, I6F10, `x` in [0.25, 2].
+pub const RSQRT_I6F10: ErrorBound = ErrorBound {
+    max_lsb: 0.53,
     rms_lsb: 0.3,
 };
 /// `atan2_i32`, every `frac` in 16..=29 (lighter sweep).
