@@ -2,7 +2,8 @@
 //!
 //! Every kernel takes and returns the raw bits of a signed Q format with `frac` fractional
 //! bits (angles in radians), so one function serves every format of the same width:
-//! I16F16 (`frac` 16), I4F28 (28) and I3F29 (29) on `i32`, I4F12 (12) on `i16`. `frac` is a
+//! I16F16 (`frac` 16), I8F24 (24), I4F28 (28) and I3F29 (29) on `i32`, I6F10 (10) and I4F12
+//! (12) on `i16` are the measured ones (see [`bounds`]). `frac` is a
 //! run-time parameter; each public function is an always-inlined `match` on it that calls a
 //! `const`-generic instance, so a constant `frac` selects one folded instance per format.
 //!
