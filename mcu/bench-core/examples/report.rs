@@ -375,8 +375,14 @@ fn markdown(
     writeln!(w, "  (`mcu/qemu-m0-plugin`) counting executed instructions exactly and estimating cycles from the").unwrap();
     writeln!(w, "  Cortex-M0 timing table (zero wait states, single-cycle multiplier). `cycles` are that estimate.").unwrap();
     writeln!(w, "- **ATmega328P** (avr-none, `-Zbuild-std=core`): simavr, true cycles (`mcu/simavr-harness`).").unwrap();
-    writeln!(w, "  Float figures use compiler_builtins' soft float unless marked *avr-libc* (linked with `-lm`,").unwrap();
-    writeln!(w, "  avr-libc's assembly float routines).").unwrap();
+    writeln!(w, "  Float figures use compiler_builtins' soft float unless marked *avr-libc*: then avr-libc's").unwrap();
+    writeln!(w, "  assembly f32 arithmetic (`__addsf3`, `__mulsf3`, `__divsf3`, comparisons, conversions: those").unwrap();
+    writeln!(w, "  members of its libm.a only, linked ahead of compiler_builtins; its C math functions take a").unwrap();
+    writeln!(
+        w,
+        "  32-bit `double` and would replace Rust's f64 libcalls, so they are left out)."
+    )
+    .unwrap();
     writeln!(w, "- **RV32IMC** (riscv32imc-unknown-none-elf): qemu-system-riscv32 `-M virt -icount shift=0`,").unwrap();
     writeln!(w, "  `minstret` (instructions).").unwrap();
     writeln!(w).unwrap();
@@ -514,7 +520,7 @@ fn markdown(
         writeln!(w).unwrap();
     }
 
-    aims(w, rows);
+    aims(w, rows, !errors.is_empty());
 
     // --- primitives ---
     writeln!(w, "## Primitives, per call").unwrap();
@@ -580,7 +586,7 @@ fn markdown(
 }
 
 /// The aims, checked against the figures (the article's algorithm only).
-fn aims(w: &mut String, rows: &[Row]) {
+fn aims(w: &mut String, rows: &[Row], failures: bool) {
     let q = ["I16F16", "I4F28", "I4F12"];
     let on =
         |r: &Row, chip: &str| r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p");
@@ -625,6 +631,13 @@ fn aims(w: &mut String, rows: &[Row]) {
         writeln!(w).unwrap();
         for l in lines {
             writeln!(w, "{l}").unwrap();
+        }
+        if failures {
+            writeln!(
+                w,
+                "- Configurations that failed the bit-for-bit check (above) are not considered."
+            )
+            .unwrap();
         }
         writeln!(w).unwrap();
     }
