@@ -193,23 +193,13 @@ fn atan2_i6f10_all_y() {
 }
 
 #[test]
-fn atan2_i16_public_is_one_of_the_variants() {
-    let wide = !cfg!(target_arch = "avr");
+fn atan2_i16_public_is_the_u16_state_on_every_target() {
+    // One path everywhere, so firmware and host give the same bits.
     let mut g = Lcg(5);
     for _ in 0..100_000 {
         let (y, x) = (g.next_u32() as i16, g.next_u32() as i16);
-        let want = if wide {
-            __atan2_i16_wide(y, x, 12)
-        } else {
-            __atan2_i16_narrow(y, x, 12)
-        };
-        assert_eq!(atan2_i16(y, x, 12), want);
-        let want = if wide {
-            __atan2_i16_wide(y, x, 10)
-        } else {
-            __atan2_i16_narrow(y, x, 10)
-        };
-        assert_eq!(atan2_i16(y, x, 10), want);
+        assert_eq!(atan2_i16(y, x, 12), __atan2_i16_narrow(y, x, 12));
+        assert_eq!(atan2_i16(y, x, 10), __atan2_i16_narrow(y, x, 10));
     }
 }
 

@@ -480,8 +480,9 @@ fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
 /// - Domain: every `(y, x)`; `(0, 0) -> 0`; result in `[-PI, PI]`, `PI = round(pi * 2^frac)`.
 /// - `frac`: 8..=13, clamped otherwise.
 /// - Method: as `atan2_i32`, `(frac + 7) / 3` full iterations, `frac + 2` in all, with a
-///   `u32` angle and a CORDIC state of `u16` on AVR (16- and 32-bit adds and shifts only)
-///   or `u32` elsewhere; the tests check both states against the same bound.
+///   `u32` angle and a CORDIC state of `u16` on every target (16- and 32-bit adds and shifts
+///   only; the same bits on every chip); the tests also measure a `u32` state against the
+///   same bound.
 /// - Error: I4F12 ≤ [`bounds::ATAN2_I4F12`] (max LSB / RMS LSB), measured over all `y` for
 ///   a set of `x` (see `tests/qmath_atan2.rs`; the full 2^32 sweep is an ignored test).
 #[inline(always)]
@@ -489,14 +490,14 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_imp, frac, y, x)
 }
 
-/// The 16-bit CORDIC state `atan2_i16` uses on AVR (exposed for the tests only).
+/// The 16-bit CORDIC state `atan2_i16` uses on every target (exposed for the tests only).
 #[doc(hidden)]
 #[inline]
 pub fn __atan2_i16_narrow(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_narrow, frac, y, x)
 }
 
-/// The 32-bit CORDIC state `atan2_i16` uses elsewhere (exposed for the tests only).
+/// A 32-bit CORDIC state, measured beside it but not used (exposed for the tests only).
 #[doc(hidden)]
 #[inline]
 pub fn __atan2_i16_wide(y: i16, x: i16, frac: u32) -> i16 {
@@ -513,12 +514,12 @@ fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
     atan2_i16_with::<FRAC, true>(y, x)
 }
 
-/// `atan2_i16` with the CORDIC state chosen per target: `u16` on AVR (8-bit registers: half
-/// the work of `u32`), `u32` elsewhere (Cortex-M0 would spend extra instructions truncating
-/// 16-bit values in its 32-bit registers).
+/// `atan2_i16` with the `u16` CORDIC state on every target. The `u32` state (a few
+/// instructions cheaper on Cortex-M0) rounds differently, and a result must be the same bits
+/// on every chip: the cost harness proves the firmware's output equal to the host's.
 #[inline]
 fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
-    atan2_i16_with::<FRAC, { !cfg!(target_arch = "avr") }>(y, x)
+    atan2_i16_with::<FRAC, false>(y, x)
 }
 
 #[inline]
