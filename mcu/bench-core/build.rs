@@ -2,7 +2,7 @@
 //! so that no float conversion runs on the target. Accelerations m/s² -> g (/ 9.80665),
 //! rates stay in rad/s. Fixed-point values round to nearest and saturate (`fixed`'s
 //! `saturating_from_num`), floats round to nearest (`as f32`).
-use fixed::types::{I16F16, I4F12, I4F28};
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use std::{env, fmt::Write as _, fs, path::PathBuf};
 
 const CSV: &str = "../data/broad_01_slow_rotation_rows22800-23055.csv";
@@ -55,7 +55,7 @@ fn main() {
     )
     .unwrap();
     type Conv = fn(f64) -> String;
-    let types: [(&str, &str, Conv); 5] = [
+    let types: [(&str, &str, Conv); 7] = [
         ("F32", "u32", |x| format!("{:#010x}", (x as f32).to_bits())),
         ("F64", "u64", |x| format!("{:#018x}", x.to_bits())),
         ("I16F16", "i32", |x| {
@@ -66,6 +66,12 @@ fn main() {
         }),
         ("I4F12", "i16", |x| {
             I4F12::saturating_from_num(x).to_bits().to_string()
+        }),
+        ("I8F24", "i32", |x| {
+            I8F24::saturating_from_num(x).to_bits().to_string()
+        }),
+        ("I6F10", "i16", |x| {
+            I6F10::saturating_from_num(x).to_bits().to_string()
         }),
     ];
     for (name, raw, conv) in types {

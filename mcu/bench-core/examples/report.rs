@@ -587,7 +587,7 @@ fn markdown(
 
 /// The aims, checked against the figures (the article's algorithm only).
 fn aims(w: &mut String, rows: &[Row], failures: bool) {
-    let q = ["I16F16", "I4F28", "I4F12"];
+    let q = ["I16F16", "I8F24", "I4F28", "I6F10", "I4F12"];
     let on =
         |r: &Row, chip: &str| r.chip == chip || (chip == "atmega328p" && r.chip == "atmega1284p");
     let mut lines = Vec::new();
@@ -685,7 +685,7 @@ fn dominates(w: &mut String, rows: &[Row]) {
         ("AVR", "cycles"),
         ("rv32imc", "insns"),
     ] {
-        for p in ["f32", "f64", "I16F16", "I4F28", "I4F12"] {
+        for p in ["f32", "f64", "I16F16", "I8F24", "I4F28", "I6F10", "I4F12"] {
             let g = |m: &str| {
                 if chip == "AVR" {
                     avr(rows, p, m).0.map(|r| r.per)

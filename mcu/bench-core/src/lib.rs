@@ -14,7 +14,7 @@
 #![no_std]
 
 use core::hint::black_box;
-use fixed::types::{I16F16, I4F12, I4F28};
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 
 #[allow(clippy::all, missing_docs)]
 mod inputs {
@@ -140,6 +140,22 @@ prec!(
     I4F12::from_bits,
     |v, h| h.word(v.to_bits() as u16 as u32)
 );
+prec!(
+    I8F24,
+    "I8F24",
+    IN_I8F24,
+    PRIM_I8F24,
+    I8F24::from_bits,
+    |v, h| h.word(v.to_bits() as u32)
+);
+prec!(
+    I6F10,
+    "I6F10",
+    IN_I6F10,
+    PRIM_I6F10,
+    I6F10::from_bits,
+    |v, h| h.word(v.to_bits() as u16 as u32)
+);
 
 /// What a timed region measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -196,6 +212,10 @@ pub enum PrecId {
     I4F28,
     /// Q4.12.
     I4F12,
+    /// Q8.24.
+    I8F24,
+    /// Q6.10.
+    I6F10,
 }
 
 /// One firmware image: what it runs.
@@ -214,22 +234,28 @@ pub enum Image {
 }
 
 /// Every image, with the name the script and the report use (the cargo feature name).
-pub const IMAGES: [(&str, Image); 17] = [
+pub const IMAGES: [(&str, Image); 23] = [
     ("base-f32", Image::Base(PrecId::F32)),
     ("base-f64", Image::Base(PrecId::F64)),
     ("base-i16f16", Image::Base(PrecId::I16F16)),
     ("base-i4f28", Image::Base(PrecId::I4F28)),
     ("base-i4f12", Image::Base(PrecId::I4F12)),
+    ("base-i8f24", Image::Base(PrecId::I8F24)),
+    ("base-i6f10", Image::Base(PrecId::I6F10)),
     ("est-f32", Image::Est(PrecId::F32)),
     ("est-f64", Image::Est(PrecId::F64)),
     ("est-i16f16", Image::Est(PrecId::I16F16)),
     ("est-i4f28", Image::Est(PrecId::I4F28)),
     ("est-i4f12", Image::Est(PrecId::I4F12)),
+    ("est-i8f24", Image::Est(PrecId::I8F24)),
+    ("est-i6f10", Image::Est(PrecId::I6F10)),
     ("prims-f32", Image::Prims(PrecId::F32)),
     ("prims-f64", Image::Prims(PrecId::F64)),
     ("prims-i16f16", Image::Prims(PrecId::I16F16)),
     ("prims-i4f28", Image::Prims(PrecId::I4F28)),
     ("prims-i4f12", Image::Prims(PrecId::I4F12)),
+    ("prims-i8f24", Image::Prims(PrecId::I8F24)),
+    ("prims-i6f10", Image::Prims(PrecId::I6F10)),
     ("madgwick", Image::Madgwick),
     ("mahony", Image::Mahony),
 ];
@@ -249,6 +275,10 @@ macro_rules! select_image {
         const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F28);
         #[cfg(feature = "base-i4f12")]
         const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F12);
+        #[cfg(feature = "base-i8f24")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I8F24);
+        #[cfg(feature = "base-i6f10")]
+        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I6F10);
         #[cfg(feature = "est-f32")]
         const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::F32);
         #[cfg(feature = "est-f64")]
@@ -259,6 +289,10 @@ macro_rules! select_image {
         const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F28);
         #[cfg(feature = "est-i4f12")]
         const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F12);
+        #[cfg(feature = "est-i8f24")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I8F24);
+        #[cfg(feature = "est-i6f10")]
+        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I6F10);
         #[cfg(feature = "prims-f32")]
         const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::F32);
         #[cfg(feature = "prims-f64")]
@@ -269,6 +303,10 @@ macro_rules! select_image {
         const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F28);
         #[cfg(feature = "prims-i4f12")]
         const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F12);
+        #[cfg(feature = "prims-i8f24")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I8F24);
+        #[cfg(feature = "prims-i6f10")]
+        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I6F10);
         #[cfg(feature = "madgwick")]
         const IMAGE: $crate::Image = $crate::Image::Madgwick;
         #[cfg(feature = "mahony")]
@@ -400,6 +438,8 @@ pub fn run<H: Harness>(img: Image, h: &mut H) {
             PrecId::I16F16 => base::<I16F16, H>(h),
             PrecId::I4F28 => base::<I4F28, H>(h),
             PrecId::I4F12 => base::<I4F12, H>(h),
+            PrecId::I8F24 => base::<I8F24, H>(h),
+            PrecId::I6F10 => base::<I6F10, H>(h),
         },
         Image::Est(p) => match p {
             PrecId::F32 => est_image::<f32, H>(h),
@@ -407,6 +447,8 @@ pub fn run<H: Harness>(img: Image, h: &mut H) {
             PrecId::I16F16 => est_image::<I16F16, H>(h),
             PrecId::I4F28 => est_image::<I4F28, H>(h),
             PrecId::I4F12 => est_image::<I4F12, H>(h),
+            PrecId::I8F24 => est_image::<I8F24, H>(h),
+            PrecId::I6F10 => est_image::<I6F10, H>(h),
         },
         Image::Prims(p) => match p {
             PrecId::F32 => prims::f32(h),
@@ -414,6 +456,8 @@ pub fn run<H: Harness>(img: Image, h: &mut H) {
             PrecId::I16F16 => prims::i16f16(h),
             PrecId::I4F28 => prims::i4f28(h),
             PrecId::I4F12 => prims::i4f12(h),
+            PrecId::I8F24 => prims::i8f24(h),
+            PrecId::I6F10 => prims::i6f10(h),
         },
         #[cfg(feature = "ahrs")]
         Image::Madgwick => peers::madgwick(h),

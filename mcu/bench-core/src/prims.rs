@@ -4,7 +4,7 @@
 //! so the empty kernel of that shape is the baseline of all of them. Operand rows: see
 //! build.rs (`x, z` direction cosines, `d = √(1+y²)`, `s = 1+x²`, `angle = atan2(x, z)`).
 use super::{black_box, region, Fnv, Harness, Kind, Label, Prec, PRIM_N};
-use fixed::types::{I16F16, I4F12, I4F28};
+use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 
 /// Calls per timed region.
 const REPS: usize = 4;
@@ -137,6 +137,8 @@ macro_rules! fixed_kernels {
 fixed_kernels!(ki16f16, I16F16);
 fixed_kernels!(ki4f28, I4F28);
 fixed_kernels!(ki4f12, I4F12);
+fixed_kernels!(ki8f24, I8F24);
+fixed_kernels!(ki6f10, I6F10);
 
 // --- the library's own Scalar trait ----------------------------------------------------
 #[cfg(feature = "inclino")]
@@ -253,3 +255,5 @@ macro_rules! fixed_set {
 fixed_set!(i16f16, I16F16, ki16f16);
 fixed_set!(i4f28, I4F28, ki4f28);
 fixed_set!(i4f12, I4F12, ki4f12);
+fixed_set!(i8f24, I8F24, ki8f24);
+fixed_set!(i6f10, I6F10, ki6f10);
