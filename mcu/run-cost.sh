@@ -61,9 +61,14 @@ REPORT=$MCU/target/release/examples/report
 gcc -O2 -Wall -shared -fPIC -o qemu-m0-plugin/libm0cycles.so qemu-m0-plugin/m0cycles.c
 gcc -O2 -Wall -o simavr-harness/cycles simavr-harness/cycles.c -lsimavr
 
-IMAGES="base-f32 base-f64 base-i16f16 base-i4f28 base-i4f12 prims-f32 prims-f64 prims-i16f16
-        prims-i4f28 prims-i4f12 madgwick mahony"
-[ "$LIB" = 1 ] && IMAGES="$IMAGES est-f32 est-f64 est-i16f16 est-i4f28 est-i4f12"
+IMAGES="base-f32 base-f64 base-i16f16 base-i8f24 base-i4f28 base-i6f10 base-i4f12 prims-f32
+        prims-f64 prims-i16f16 prims-i8f24 prims-i4f28 prims-i6f10 prims-i4f12 madgwick mahony"
+[ "$LIB" = 1 ] && IMAGES="$IMAGES est-f32 est-f64 est-i16f16 est-i8f24 est-i4f28 est-i6f10 est-i4f12"
+has() { # word list...: whether word is one of the list (any whitespace, newlines included)
+    w=$1; shift
+    for x in "$@"; do [ "$x" = "$w" ] && return 0; done
+    return 1
+}
 feats() { # image [extra] -> cargo features
     case $1 in prims-*) [ "$LIB" = 1 ] && echo "$1 inclino ${2:-}" && return ;; esac
     echo "$1 ${2:-}"
@@ -96,7 +101,7 @@ m0() {
 # primitive images do not fit (at opt-level 3) and are built for the ATmega1284P instead (same
 # AVR core and instruction timings, 16-bit PC, 128 KB of flash) with base images of their own.
 # Two chains with separate target folders (the two CPUs need separate core builds anyway).
-AVR_BIG=${AVR_BIG:-"est-f32 est-f64 est-i16f16 est-i4f28 est-i4f12 prims-f32 prims-f64"}
+AVR_BIG=${AVR_BIG:-"est-f32 est-f64 est-i16f16 est-i8f24 est-i4f28 est-i6f10 est-i4f12 prims-f32 prims-f64"}
 avr_one() { # chip image variant: build, run, record
     tag=$2${3:++$3}
     log=$OUT/logs/$1-$tag.log
@@ -122,14 +127,16 @@ avr_variants() { # chip images...: each image, plus its avr-libc float variant w
 }
 avr() {
     small=""
-    for img in $IMAGES; do echo " $AVR_BIG " | grep -q " $img " || small="$small $img"; done
+    # shellcheck disable=SC2086
+    for img in $IMAGES; do has "$img" $AVR_BIG || small="$small $img"; done
     # shellcheck disable=SC2086
     avr_variants atmega328p $small
 }
 avr1284() {
     big="" bases=""
     for img in $AVR_BIG; do
-        echo " $IMAGES " | grep -q " $img " || continue
+        # shellcheck disable=SC2086
+        has "$img" $IMAGES || continue
         big="$big $img"
         case $img in est-*) bases="$bases base-${img#est-}" ;; esac
     done
@@ -162,6 +169,16 @@ for p in $pids; do wait "$p" || fail=1; done
 for chip in $CHIPS; do cat "$OUT/logs/$chip.out"; done
 [ "$fail" = 0 ] || { echo "!! a build or run failed (see above and $OUT/logs)"; exit 1; }
 cat "$OUT"/runs-*.tsv >"$OUT/runs.tsv"
+# Every image must have run on every chip (on AVR: on the 328P or the 1284P), so that a list
+# mistake cannot drop figures silently.
+for chip in $CHIPS; do
+    case $chip in m0) c=cortex-m0 ;; rv32) c=rv32imc ;; avr) c="atmega328p|atmega1284p" ;; *) continue ;; esac
+    for img in $IMAGES; do
+        awk -F'\t' -v c="^($c)\$" -v i="$img" '$1 ~ c && $2 == i && $3 == "" {f=1} END {exit !f}' \
+            "$OUT/runs.tsv" || { echo "!! $img did not run on $c"; fail=1; }
+    done
+done
+[ "$fail" = 0 ] || exit 1
 
 # --- 4. report: compare checksums with the host, write cost.csv and docs/COST.md ---------
 {
