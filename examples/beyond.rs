@@ -301,12 +301,40 @@ fn main() {
         .map(|(rows, est)| rmse_moving(rows, est))
         .collect();
     print_row("f64", &e);
+    let preset_mean = e.iter().sum::<f64>() / e.len() as f64;
     precision_row::<f32>("f32", &data, &cfg, &f64_runs);
     precision_row::<I4F28>("I4F28", &data, &cfg, &f64_runs);
     precision_row::<I16F16>("I16F16", &data, &cfg, &f64_runs);
     precision_row::<I8F24>("I8F24", &data, &cfg, &f64_runs);
     precision_row::<I4F12>("I4F12", &data, &cfg, &f64_runs);
     precision_row::<I6F10>("I6F10", &data, &cfg, &f64_runs);
+    println!("\n## Against the aim of issue 6\n");
+    println!(
+        "- Mean inclination RMSE of `Config::rotation()` over the five trials, f64: {preset_mean:.3}° \
+         (aim ≤ 0.85°: {}); tuned on the other four and checked on the fifth: {:.3}° mean.",
+        if preset_mean <= 0.85 { "met" } else { "not met" },
+        mean(&held)
+    );
+    let peaks: Vec<String> = data
+        .iter()
+        .zip(&names)
+        .map(|(rows, n)| {
+            let peak = rows
+                .iter()
+                .flat_map(|r| r.gyr)
+                .fold(0.0f64, |m, g| m.max(g.abs()));
+            format!("{n}: {peak:.1}")
+        })
+        .collect();
+    println!(
+        "- The ±8 formats (I4F28, I4F12) saturate gyro rates beyond 8 rad/s; the largest rate"
+    );
+    println!(
+        "  component per trial, rad/s: {}. I16F16, I8F24 (32-bit) and I6F10 (16-bit) hold",
+        peaks.join(", ")
+    );
+    println!("  them; their deviation from their own f64 run is in the last column.");
+    println!("- Cost per step on Cortex-M0 and AVR: docs/COST.md (mode `rotation`, `Config::rotation()`).");
 }
 
 fn print_row(label: &str, e: &[f64]) {

@@ -19,7 +19,7 @@ const TRIALS: [&str; 5] = [
 /// docs/BEYOND.md: `Config::rotation()` in f64, RMSE over motion per trial, degrees.
 const PUBLISHED_F64: [f64; 5] = [0.557, 1.876, 0.841, 0.790, 1.438];
 /// docs/BEYOND.md: deviation from the own f64 run over all five trials, RMS degrees
-/// (published 0.0037, 0.00000, 0.1810; asserted rounded up at the next digit).
+/// (published 0.00381, 0.00002, 0.18452; asserted rounded up at the next digit).
 const DEV_I16F16: f64 = 0.004;
 const DEV_I8F24: f64 = 0.0001;
 const DEV_I6F10: f64 = 0.19;
