@@ -558,19 +558,23 @@ impl<T: Scalar> Estimator<T> {
         };
         out.accel_gated = gated;
         let usable = acc.is_some() && !gated;
+        let turning = (gyro_ok
+            && (self.params.mode == Mode::Rotation || self.params.accel_lpf_s.is_some()))
+        .then(|| Rates::new(rates, &d.dt));
         let vote = if self.params.accel_lpf_s.is_some() {
             let mut lpf = self.state.acc_lpf;
-            if gyro_ok {
-                lpf = turn(lpf, rates, &d.dt, &d.two_dt, &d.dt);
+            if let Some(w) = &turning {
+                lpf = turn(lpf, lpf.map(T::from_acc), w, &d.two_dt, &d.dt);
             }
-            if usable {
+            let vote = if usable {
                 let now = lpf.map(T::from_acc);
                 lpf = [0, 1, 2].map(|i| T::acc_mul_add(lpf[i], accel[i].sub_s(now[i]), &d.lpf));
-            }
+                T::normalize3(lpf.map(T::from_acc)).map(|(u, _)| u)
+            } else {
+                None
+            };
             self.state.acc_lpf = lpf;
-            T::normalize3(lpf.map(T::from_acc))
-                .map(|(u, _)| u)
-                .filter(|_| usable)
+            vote
         } else {
             acc.map(|(u, _)| u).filter(|_| usable)
         };
@@ -590,7 +594,10 @@ impl<T: Scalar> Estimator<T> {
                     };
                     self.state.blend(vote, rgyro, d);
                 }
-                Mode::Rotation => self.state.rotation_step(&self.params, vote, rates, d),
+                Mode::Rotation => match &turning {
+                    Some(w) => self.state.rotation_step(&self.params, vote, w, d),
+                    None => self.state.blend(vote, self.state.rest, d), // unreachable: gyro_ok
+                },
             }
         }
         out.rest = self.state.rest;
@@ -673,11 +680,12 @@ impl<T: Scalar> State<T> {
         &mut self,
         p: &Params<T>,
         vote: Option<[T; 3]>,
-        rates: [T; 3],
+        rates: &Rates<T>,
         d: &Derived<T>,
     ) {
         let r = self.rest;
-        let mut acc = turn(self.rest_acc, rates, &d.dt, &d.two_dt_w_gyr, &d.dt_w_gyr);
+        // `rest` is the accumulator rounded (set_rest or the Newton steps below keep them so).
+        let mut acc = turn(self.rest_acc, r, rates, &d.two_dt_w_gyr, &d.dt_w_gyr);
         if let Some(a) = vote {
             for i in 0..3 {
                 acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
@@ -739,7 +747,7 @@ fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [a[0].sub_s(b[0]), a[1].sub_s(b[1]), a[2].sub_s(b[2])]
 }
 
-/// Turns an accumulated vector `v` fixed in the earth frame as the sensor turns
+/// Turns an accumulated vector `v` (whose rounded value is `now`) fixed in the earth frame as the sensor turns
 /// at `w` (rad/s) for a step `T`: `v + k1·(v×ω/2) + k2·(v×ω/2)×(ω·T)`. With
 /// `k1 = 2T`, `k2 = T` this is the turn to second order, `v + v×d + ½(v×d)×d`
 /// with `d = ω·T` (`dv/dt = −ω × v`); the rotation mode scales both by its
@@ -750,16 +758,32 @@ fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
 #[inline]
 fn turn<T: Scalar>(
     v: [T::Acc; 3],
-    w: [T; 3],
-    dt: &T::Coef,
+    now: [T; 3],
+    w: &Rates<T>,
     k1: &T::Coef,
     k2: &T::Coef,
 ) -> [T::Acc; 3] {
-    let now = v.map(T::from_acc);
-    let first = cross(now, w.map(T::half)); // v × ω/2
-    let step = w.map(|x| x.mul_add_coef(dt)); // d = ω·T, rad
-    let second = cross(first, step);
+    let first = cross(now, w.half); // v × ω/2
+    let second = cross(first, w.step);
     [0, 1, 2].map(|i| T::acc_mul_add(T::acc_mul_add(v[i], first[i], k1), second[i], k2))
+}
+
+/// The gyro rates of one step in the two forms [`turn`] uses, computed once per
+/// step for the estimate and the accelerometer low-pass.
+struct Rates<T> {
+    /// `ω/2`, rad/s.
+    half: [T; 3],
+    /// `d = ω·T`, rad.
+    step: [T; 3],
+}
+
+impl<T: Scalar> Rates<T> {
+    fn new(w: [T; 3], dt: &T::Coef) -> Self {
+        Rates {
+            half: w.map(T::half),
+            step: w.map(|x| x.mul_add_coef(dt)),
+        }
+    }
 }
 
 /// `a × b`.
