@@ -10,82 +10,12 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::{Config, Estimator, GyroBias, Mode, Scalar, TimeStep};
-use std::path::{Path, PathBuf};
+use inclino::{Config, GyroBias, Mode, Scalar};
+use std::path::PathBuf;
 
-const TRIALS: [&str; 5] = [
-    "01_undisturbed_slow_rotation_A.csv",
-    "08_undisturbed_fast_rotation_with_breaks_A.csv",
-    "24_disturbed_tapping_A.csv",
-    "15_undisturbed_fast_translation_A.csv",
-    "28_disturbed_stationary_magnet_A.csv",
-];
-const G: f64 = 9.80665;
-const RATE_HZ: f64 = 285.714;
-
-struct Row {
-    acc_g: [f64; 3],
-    gyr: [f64; 3],
-    up: Option<[f64; 3]>,
-    moving: bool,
-}
-
-fn load(path: &Path) -> Vec<Row> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let c: Vec<&str> = line.split(',').collect();
-        let f = |k: usize| -> Option<f64> { c.get(k).and_then(|s| s.trim().parse().ok()) };
-        let num =
-            |k: usize| f(k).unwrap_or_else(|| panic!("{}:{}: column {k}", path.display(), i + 1));
-        let up = match (f(11), f(12), f(13)) {
-            (Some(x), Some(y), Some(z)) => Some([x, y, z]),
-            _ => None,
-        };
-        rows.push(Row {
-            acc_g: [num(1) / G, num(2) / G, num(3) / G],
-            gyr: [num(4), num(5), num(6)],
-            up,
-            moving: num(14) != 0.0,
-        });
-    }
-    rows
-}
-
-fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let c = [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ];
-    let d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let n = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    n.atan2(d).to_degrees()
-}
-
-/// The estimates of one run, as f64 unit vectors.
-fn run<T: Scalar>(rows: &[Row], cfg: &Config) -> Vec<[f64; 3]> {
-    let mut est = Estimator::<T>::new(cfg).unwrap();
-    let dt = TimeStep::<T>::from_seconds(1.0 / RATE_HZ).unwrap();
-    rows.iter()
-        .map(|r| {
-            let out = est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt);
-            out.rest.map(T::to_f64)
-        })
-        .collect()
-}
-
-/// Inclination RMSE over the moving rows with truth, degrees.
-fn rmse_moving(rows: &[Row], est: &[[f64; 3]]) -> f64 {
-    let (mut s, mut n) = (0.0, 0usize);
-    for (r, e) in rows.iter().zip(est) {
-        if let (true, Some(up)) = (r.moving, r.up) {
-            s += angle_deg(*e, up).powi(2);
-            n += 1;
-        }
-    }
-    (s / n.max(1) as f64).sqrt()
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::{angle_deg, load_broad as load, rmse_moving, run, Row, BROAD_TRIALS as TRIALS};
 
 /// RMS and max of the angle between two runs, degrees.
 fn deviation(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {

@@ -15,10 +15,11 @@ INCLINO_MEASURE=1 cargo test -q -p inclino --test properties -- --nocapture --te
     print "|---|---|---|---|---|";
     for (i=1; i<=7; i++) {
       t=types[i]; u=lsb[t]; deg=57.29577951308232;
-      fb = (t=="f64") ? 1e-12 : 32*u; ub=4*u; sb=(t=="f64") ? 0 : 64*u;
-      printf "| %s | %.3g (%.1f LSB) / %.3g | %.3g / %.3g | %.3g (%.2f LSB) / %.3g | %.3g rad (%.1f LSB) / %.3g rad |\n", t,
+      fb = (t=="f64") ? 1e-12 : 32*u; ub=4*u; sb=64*u;
+      if (t=="f64") step = "the reference"; else
+        step = sprintf("%.3g rad (%.1f LSB) / %.3g rad", m[t"_props_c step"]/deg, m[t"_props_c step"]/deg/u, sb);
+      printf "| %s | %.3g (%.1f LSB) / %.3g | %.3g / %.3g | %.3g (%.2f LSB) / %.3g | %s |\n", t,
         m[t"_props forms"], m[t"_props forms"]/u, fb, m[t"_props squares"], 2*fb,
-        m[t"_props unit"], m[t"_props unit"]/u, ub,
-        m[t"_props step"]/deg, m[t"_props step"]/deg/u, sb;
+        m[t"_props unit"], m[t"_props unit"]/u, ub, step;
     }
   }'

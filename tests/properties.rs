@@ -35,8 +35,6 @@ struct Bounds {
     forms: f64,
     /// (b) max | |Rest| − 1 |.
     unit: f64,
-    /// (c) max angle between one step in this type and in f64, degrees.
-    step_deg: f64,
 }
 
 // Why these bounds (LSB = 2^-F for a Q format; eps = machine epsilon):
@@ -55,18 +53,15 @@ const fn q_bounds(frac: i32) -> Bounds {
     Bounds {
         forms: 32.0 * lsb,
         unit: 4.0 * lsb,
-        step_deg: 64.0 * lsb * 57.29577951308232,
     }
 }
 const F64: Bounds = Bounds {
     forms: 1e-12,
     unit: 4.0 * f64::EPSILON,
-    step_deg: 0.0,
 };
 const F32: Bounds = Bounds {
     forms: 32.0 * f32::EPSILON as f64,
     unit: 4.0 * f32::EPSILON as f64,
-    step_deg: 64.0 * f32::EPSILON as f64 * 57.29577951308232,
 };
 
 /// Every bit pattern of a type (floats: NaN, infinities, subnormals included).
@@ -288,13 +283,6 @@ macro_rules! properties {
                 }
 
                 #[test]
-                fn c_one_step_agrees_with_f64(c in plausible()) {
-                    let gap = step_gap_deg::<$t>(&c);
-                    if measuring() { eprintln!("measure {} step {gap:e} deg", stringify!($name)); }
-                    prop_assert!(gap <= B.step_deg, "gap {gap:e} deg > {:e}", B.step_deg);
-                }
-
-                #[test]
                 fn d_arbitrary_input_never_panics(
                     acc in prop::array::uniform3(<$t>::arb()),
                     gyro in prop::array::uniform3(<$t>::arb()),
@@ -343,6 +331,60 @@ macro_rules! properties {
         }
     };
 }
+
+/// (c), for every type but f64, the reference: `$bound` is the largest angle
+/// between one step in the type and in f64 from the same state, degrees.
+macro_rules! agrees_with_f64 {
+    ($name:ident, $t:ty, $bound:expr) => {
+        mod $name {
+            use super::*;
+
+            proptest! {
+                #![proptest_config(pt_config(2000))]
+
+                #[test]
+                fn c_one_step_agrees_with_f64(c in plausible()) {
+                    let bound: f64 = $bound;
+                    let gap = step_gap_deg::<$t>(&c);
+                    if measuring() { eprintln!("measure {} step {gap:e} deg", stringify!($name)); }
+                    prop_assert!(gap <= bound, "gap {gap:e} deg > {bound:e}");
+                }
+            }
+        }
+    };
+}
+
+/// 64 LSB of angle (64 eps for f32), degrees.
+const fn step_bound_deg(lsb: f64) -> f64 {
+    64.0 * lsb * 57.29577951308232
+}
+
+agrees_with_f64!(f32_props_c, f32, step_bound_deg(f32::EPSILON as f64));
+agrees_with_f64!(
+    i16f16_props_c,
+    I16F16,
+    step_bound_deg(1.0 / (1u64 << 16) as f64)
+);
+agrees_with_f64!(
+    i4f28_props_c,
+    I4F28,
+    step_bound_deg(1.0 / (1u64 << 28) as f64)
+);
+agrees_with_f64!(
+    i4f12_props_c,
+    I4F12,
+    step_bound_deg(1.0 / (1u64 << 12) as f64)
+);
+agrees_with_f64!(
+    i8f24_props_c,
+    I8F24,
+    step_bound_deg(1.0 / (1u64 << 24) as f64)
+);
+agrees_with_f64!(
+    i6f10_props_c,
+    I6F10,
+    step_bound_deg(1.0 / (1u64 << 10) as f64)
+);
 
 properties!(f64_props, f64, F64);
 properties!(f32_props, f32, F32);

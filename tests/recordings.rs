@@ -5,17 +5,10 @@
 
 mod common;
 
-use common::{angle_deg, load_broad, shared_broad, Row};
+use common::{angle_deg, load_broad, rmse_moving, run, shared_broad, Row, BROAD_TRIALS as TRIALS};
 use fixed::types::{I16F16, I6F10, I8F24};
-use inclino::{Config, Estimator, Scalar, TimeStep};
+use inclino::Config;
 
-const TRIALS: [&str; 5] = [
-    "01_undisturbed_slow_rotation_A.csv",
-    "08_undisturbed_fast_rotation_with_breaks_A.csv",
-    "24_disturbed_tapping_A.csv",
-    "15_undisturbed_fast_translation_A.csv",
-    "28_disturbed_stationary_magnet_A.csv",
-];
 /// docs/BEYOND.md: `Config::rotation()` in f64, RMSE over motion per trial, degrees.
 const PUBLISHED_F64: [f64; 5] = [0.557, 1.876, 0.841, 0.790, 1.438];
 /// docs/BEYOND.md: deviation from the own f64 run over all five trials, RMS degrees
@@ -23,30 +16,6 @@ const PUBLISHED_F64: [f64; 5] = [0.557, 1.876, 0.841, 0.790, 1.438];
 const DEV_I16F16: f64 = 0.004;
 const DEV_I8F24: f64 = 0.0001;
 const DEV_I6F10: f64 = 0.19;
-
-fn run<T: Scalar>(rows: &[Row], cfg: &Config) -> Vec<[f64; 3]> {
-    let mut est = Estimator::<T>::new(cfg).unwrap();
-    let dt = TimeStep::<T>::from_seconds(1.0 / 285.714).unwrap();
-    rows.iter()
-        .map(|r| {
-            est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt)
-                .rest
-                .map(T::to_f64)
-        })
-        .collect()
-}
-
-fn rmse_moving(rows: &[Row], est: &[[f64; 3]]) -> f64 {
-    let e: Vec<f64> = rows
-        .iter()
-        .zip(est)
-        .filter_map(|(r, e)| {
-            r.up.filter(|_| r.moving)
-                .map(|up| angle_deg(*e, up).powi(2))
-        })
-        .collect();
-    (e.iter().sum::<f64>() / e.len() as f64).sqrt()
-}
 
 /// RMS over all rows of the angle between two runs, degrees (sum of squares, count).
 fn dev(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, usize) {

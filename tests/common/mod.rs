@@ -84,6 +84,44 @@ pub fn unit(tilt: f64, azimuth: f64) -> [f64; 3] {
     ]
 }
 
+/// The five BROAD trials in ../shared/data/broad (see its README).
+pub const BROAD_TRIALS: [&str; 5] = [
+    "01_undisturbed_slow_rotation_A.csv",
+    "08_undisturbed_fast_rotation_with_breaks_A.csv",
+    "24_disturbed_tapping_A.csv",
+    "15_undisturbed_fast_translation_A.csv",
+    "28_disturbed_stationary_magnet_A.csv",
+];
+
+/// BROAD's sample rate, Hz.
+pub const BROAD_RATE_HZ: f64 = 285.714;
+
+/// The estimates of one run over a recording, as f64 unit vectors.
+pub fn run<T: inclino::Scalar>(rows: &[Row], cfg: &inclino::Config) -> Vec<[f64; 3]> {
+    let mut est = inclino::Estimator::<T>::new(cfg).unwrap();
+    let dt = inclino::TimeStep::<T>::from_seconds(1.0 / BROAD_RATE_HZ).unwrap();
+    rows.iter()
+        .map(|r| {
+            est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt)
+                .rest
+                .map(T::to_f64)
+        })
+        .collect()
+}
+
+/// Inclination RMSE over the moving rows with truth, degrees (BROAD's metric).
+pub fn rmse_moving(rows: &[Row], est: &[[f64; 3]]) -> f64 {
+    let e: Vec<f64> = rows
+        .iter()
+        .zip(est)
+        .filter_map(|(r, e)| {
+            r.up.filter(|_| r.moving)
+                .map(|up| angle_deg(*e, up).powi(2))
+        })
+        .collect();
+    (e.iter().sum::<f64>() / e.len().max(1) as f64).sqrt()
+}
+
 /// One row of a BROAD CSV: accelerometer in g, gyro in rad/s, truth "up", moving.
 pub struct Row {
     pub acc_g: [f64; 3],
