@@ -11,7 +11,8 @@ pub enum ConfigError {
     WGyro,
     /// `rz_threshold` is outside `[0, 1)` or not finite.
     RzThreshold,
-    /// The time step is not finite, ≤ 0 s, or longer than [`crate::TimeStep::MAX_SECONDS`].
+    /// The time step is not finite, ≤ 0 s, or longer than [`crate::TimeStep::MAX_SECONDS`]
+    /// (or a tick count of 0, or a tick rate of 0).
     TimeStep,
     /// A gyro channel index of the axis map is not 0, 1 or 2.
     AxisIndex,
@@ -35,9 +36,10 @@ pub enum ConfigError {
     NotRepresentable,
 }
 
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
+impl ConfigError {
+    /// What is wrong, in one line (usable in a `const` block: see [`crate::const_ok`]).
+    pub const fn message(&self) -> &'static str {
+        match self {
             ConfigError::WGyro => "w_gyro must be finite and >= 0",
             ConfigError::RzThreshold => "rz_threshold must be finite and in [0, 1)",
             ConfigError::TimeStep => "time step must be finite, > 0 s and <= 1 s",
@@ -50,7 +52,13 @@ impl fmt::Display for ConfigError {
             ConfigError::ZeroLevel => "zero level must be finite and within the ADC range",
             ConfigError::Sensitivity => "sensitivity and output factor must be finite and > 0",
             ConfigError::NotRepresentable => "constants do not fit the numeric type",
-        })
+        }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.message())
     }
 }
 

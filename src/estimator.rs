@@ -1,211 +1,141 @@
-//! The article's estimator: gyro integration of the projection angles, the
-//! gyro vector by form A (sin/tan) or form B (cot/sec), the Rz ≈ 0 fallback,
-//! the weighted average with the accelerometer and the normalization.
+//! The shared kernel of every mode: the estimator type, its weight, its per-step
+//! coefficients, the update driver and its output.
 //!
-//! One generic implementation for every [`Scalar`] type. Symbols follow the
-//! article (`Rest`, `Racc`, `Rgyro`, `Axz`, `Ayz`, `wGyro`), see
-//! `docs/ALGORITHM.md`.
+//! An [`Estimator`] is a mode ([`Article`](crate::Article) or
+//! [`Rotation`](crate::Rotation)) plus optional stages, each a type parameter: a gyro-bias
+//! stage, the integration rule, an acceleration gate and an accelerometer low-pass. A stage
+//! that is off is `()`: zero-sized, and none of its code is linked. Host code that chooses
+//! stages at run time uses `Option<Stage>` in the same place ([`crate::Config`] builds
+//! such a [`DynEstimator`](crate::DynEstimator)). Every constructor is a `const fn`, so a
+//! firmware builds its estimator at compile time:
+//!
+//! ```
+//! use inclino::fixed::types::I6F10;
+//! use inclino::{Estimator, Rotation, TimeStep, Weight};
+//!
+//! const EST: Estimator<I6F10, Rotation<I6F10>> =
+//!     match Estimator::new(Rotation::new(), Weight::TimeConstant(1.0)) {
+//!         Ok(e) => e,
+//!         Err(e) => panic!("{}", e.message()), // a compile error, never a run-time panic
+//!     };
+//! const DT: TimeStep<I6F10> = match TimeStep::from_hz(100) { Ok(t) => t, Err(_) => panic!() };
+//!
+//! let mut est = EST;
+//! let q = I6F10::from_num;
+//! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], DT);
+//! assert!(out.initialized);
+//! ```
+//!
+//! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::scalar::Scalar;
+use crate::scalar::{Coef, Scalar};
+use crate::stages::{AccelFilter, Gate, GyroStage, Integration};
+use crate::time::TimeStep;
 
-/// How `RxGyro` and `RyGyro` are computed from the integrated angles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Form {
-    /// Form A: `RxGyro = sin(Axz) / √(1 + cos²(Axz)·tan²(Ayz))`.
-    #[default]
-    SinTan,
-    /// Form B, the article's simplification, with its sign restored:
-    /// `RxGyro = sign(sin Axz) / √(1 + cot²(Axz)·sec²(Ayz))`.
-    CotSec,
-}
-
-/// Which gyro channel feeds one of the article's rates, and with which sign.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct GyroChannel {
-    /// Index into the gyro reading `[x, y, z]`: 0, 1 or 2.
-    pub index: u8,
-    /// Negate the channel (the article's `Invert` = −1).
-    pub invert: bool,
-}
-
-/// The article's axis mapping: which gyro channel gives `RateAxz` (rotation in
-/// the XZ plane, about Y) and which gives `RateAyz` (in the YZ plane, about X).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct AxisMap {
-    /// Source of `RateAxz`.
-    pub rate_axz: GyroChannel,
-    /// Source of `RateAyz`.
-    pub rate_ayz: GyroChannel,
-}
-
-impl AxisMap {
-    /// For a right-handed 3-axis gyroscope aligned with the accelerometer:
-    /// `RateAxz = −ω_y`, `RateAyz = +ω_x`. This follows from the kinematics of
-    /// a vector fixed in the earth frame, `dR/dt = −ω × R`, and is exact when
-    /// the other tilt and the yaw rate are zero.
-    pub const RIGHT_HANDED: AxisMap = AxisMap {
-        rate_axz: GyroChannel {
-            index: 1,
-            invert: true,
-        },
-        rate_ayz: GyroChannel {
-            index: 0,
-            invert: false,
-        },
-    };
-}
-
-impl Default for AxisMap {
-    fn default() -> Self {
-        AxisMap::RIGHT_HANDED
-    }
-}
-
-/// What the gyro path computes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Mode {
-    /// The article's method: projection angles by atan2, integrated with
-    /// `RateAxz`, `RateAyz`, back to a vector by form A or form B, with the
-    /// Rz ≈ 0 fallback.
-    #[default]
-    Article,
-    /// Beyond the article: the exact first-order update of the gravity vector in
-    /// the sensor frame with all three gyro axes, `Rgyro = R + (R × ω)·T`
-    /// (from `dR/dt = −ω × R`), inside the same weighted average. No trigonometry,
-    /// no fallback, no division; `form`, `rz_threshold` and `axis_map` are unused.
-    Rotation,
-}
-
-/// Gyro zero-rate (bias) estimation: a start-up calibration with the device held
-/// still (the article's advice) and, optionally, an online update while at rest.
+/// How much the gyro is trusted over the accelerometer.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GyroBias {
-    /// Length of the start-up calibration, s (≥ 0): for this long after the first
-    /// sample the bias follows the gyro with a time constant of a quarter of it,
-    /// whenever the rest detector agrees.
-    pub startup_s: f64,
-    /// Time constant of the online update while at rest, s (`None`: start-up only).
-    pub online_tau_s: Option<f64>,
-    /// Rest detector: every `|ω − bias|` below this, rad/s.
-    pub still_rate_rad_s: f64,
-    /// Rest detector: `||Racc| − 1|` below this, g.
-    pub still_accel_g: f64,
-    /// Rest detector: both conditions held for this long, s (online update only).
-    pub still_time_s: f64,
+pub enum Weight {
+    /// The article's `wGyro ≥ 0` (dimensionless; it suggests 5..20 at low sample rates):
+    /// `Rest = (Racc + Rgyro·wGyro) / (1 + wGyro)` whatever the time step.
+    WGyro(f64),
+    /// A time constant `τ > 0`, s: `1/(1 + wGyro) = T/τ` follows the time step, so one
+    /// setting works at any sample rate.
+    TimeConstant(f64),
 }
 
-impl Default for GyroBias {
-    /// 1 s start-up, online with τ = 20 s after 0.5 s at rest, rest below
-    /// 0.05 rad/s (2.9 deg/s) and 0.05 g.
-    fn default() -> Self {
-        GyroBias {
-            startup_s: 1.0,
-            online_tau_s: Some(20.0),
-            still_rate_rad_s: 0.05,
-            still_accel_g: 0.05,
-            still_time_s: 0.5,
+/// The weight as coefficients: constant, or per second (times the step).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WeightCoef<T: Scalar> {
+    /// `1/(1 + wGyro)` and `wGyro/(1 + wGyro)`.
+    Constant { w_acc: Coef<T>, w_gyr: Coef<T> },
+    /// `1/τ`, per second.
+    PerSecond(Coef<T>),
+}
+
+impl Weight {
+    const fn coef<T: Scalar>(self) -> Result<WeightCoef<T>, ConfigError> {
+        match self {
+            Weight::WGyro(w) => {
+                if !(w.is_finite() && w >= 0.0) {
+                    return Err(ConfigError::WGyro);
+                }
+                match (
+                    Coef::from_f64(1.0 / (1.0 + w)),
+                    Coef::from_f64(w / (1.0 + w)),
+                ) {
+                    (Some(w_acc), Some(w_gyr)) => Ok(WeightCoef::Constant { w_acc, w_gyr }),
+                    _ => Err(ConfigError::NotRepresentable),
+                }
+            }
+            Weight::TimeConstant(tau) => {
+                if !(tau.is_finite() && tau > 0.0) {
+                    return Err(ConfigError::TimeConstant);
+                }
+                match Coef::from_f64(1.0 / tau) {
+                    Some(c) => Ok(WeightCoef::PerSecond(c)),
+                    None => Err(ConfigError::NotRepresentable),
+                }
+            }
         }
     }
 }
 
-/// Estimator settings. Validated by [`Estimator::new`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Config {
-    /// The article's method or the rotation update.
-    pub mode: Mode,
-    /// Form A or form B for `RxGyro`, `RyGyro` (article mode).
-    pub form: Form,
-    /// How much the gyro is trusted over the accelerometer, `wGyro ≥ 0`
-    /// (dimensionless; the article suggests 5..20 at low sample rates).
-    pub w_gyro: f64,
-    /// The weight as a time constant instead, s: `τ = T·(1 + wGyro)`, so
-    /// `1/(1 + wGyro) = T/τ` follows the time step and one setting works at any
-    /// sample rate. When set, `w_gyro` is unused.
-    pub time_constant_s: Option<f64>,
-    /// Integrate the average of this and the previous rate (trapezoid rule,
-    /// exact for a constant time step) instead of this rate alone.
-    pub trapezoid: bool,
-    /// Fall back to `Rgyro = Rest(n−1)` when `|RzEst(n−1)|` is below this, or
-    /// when `|cos|` of an integrated angle is (the angle reached ±90°).
-    /// Unit-vector units, in `[0, 1)` (article mode).
-    pub rz_threshold: f64,
-    /// Which gyro channels give `RateAxz` and `RateAyz` (article mode).
-    pub axis_map: AxisMap,
-    /// Estimate and subtract the gyro bias (`None`: rates used as given).
-    pub gyro_bias: Option<GyroBias>,
-    /// Acceleration gating: ignore the accelerometer in a step where `||Racc| − 1|`
-    /// exceeds this, g (`None`: always use it).
-    pub accel_gate_g: Option<f64>,
-    /// Low-pass the accelerometer with this time constant, s, in a frame turned
-    /// with the gyro (so gravity stays put while linear accelerations average
-    /// out), and correct toward the filtered direction (`None`: raw samples).
-    pub accel_lpf_s: Option<f64>,
+/// The coefficients of the current time step, shared by the mode and the stages
+/// (recomputed, in integer arithmetic for Q formats, only when the step changes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepCoefs<T: Scalar> {
+    /// `T`, s.
+    pub dt: Coef<T>,
+    /// `2T`, s.
+    pub two_dt: Coef<T>,
+    /// `T` as unsigned Q16.16 seconds (time counters).
+    pub dt_q16: u32,
+    /// The accelerometer's weight `1/(1 + wGyro)` (or `T/τ`).
+    pub w_acc: Coef<T>,
+    /// The gyro's weight `wGyro/(1 + wGyro)` (or `1 − T/τ`).
+    pub w_gyr: Coef<T>,
 }
 
-impl Default for Config {
-    /// The article: form A, `wGyro = 10`, no trapezoid, threshold 0.01,
-    /// right-handed axes, no bias estimation, no gating, no low-pass.
-    fn default() -> Self {
-        Config {
-            mode: Mode::Article,
-            form: Form::SinTan,
-            w_gyro: 10.0,
-            time_constant_s: None,
-            trapezoid: false,
-            rz_threshold: 0.01,
-            axis_map: AxisMap::RIGHT_HANDED,
-            gyro_bias: None,
-            accel_gate_g: None,
-            accel_lpf_s: None,
-        }
-    }
-}
-
-impl Config {
-    /// The rotation mode with the settings tuned on the five BROAD trials
-    /// (docs/BEYOND.md): `τ = 1 s`, the accelerometer low-passed with 1.5 s in
-    /// the gyro-turned frame, gyro bias estimation with its defaults, trapezoid rule.
-    pub fn rotation() -> Self {
-        Config {
-            mode: Mode::Rotation,
-            time_constant_s: Some(1.0),
-            trapezoid: true,
-            gyro_bias: Some(GyroBias::default()),
-            accel_lpf_s: Some(1.5),
-            ..Config::default()
-        }
-    }
-}
-
-/// A validated time step, held in the type's coefficient format (for Q formats
-/// with more precision than the format itself: a 16-bit format cannot hold
-/// 1/285 s to better than 2 %, its coefficient can).
+/// The gyro rates of one step in the two forms a turn of a vector uses.
 #[derive(Clone, Copy, Debug)]
-pub struct TimeStep<T: Scalar> {
-    coef: T::Coef,
-    seconds: f64,
+pub struct Turn<T> {
+    /// `ω/2`, rad/s.
+    pub half: [T; 3],
+    /// `d = ω·T`, rad.
+    pub step: [T; 3],
 }
 
-impl<T: Scalar> TimeStep<T> {
-    /// The longest step accepted, s.
-    pub const MAX_SECONDS: f64 = 1.0;
-
-    /// A time step of `seconds` (finite, > 0, ≤ [`Self::MAX_SECONDS`]).
-    pub fn from_seconds(seconds: f64) -> Result<Self, ConfigError> {
-        if !(seconds.is_finite() && seconds > 0.0 && seconds <= Self::MAX_SECONDS) {
-            return Err(ConfigError::TimeStep);
+impl<T: Scalar> Turn<T> {
+    /// The turn of rates `w` (rad/s) over a step `dt`.
+    #[inline]
+    pub fn new(w: [T; 3], dt: Coef<T>) -> Self {
+        Turn {
+            half: w.map(T::half),
+            step: w.map(|x| x.mul_coef(dt)),
         }
-        Ok(TimeStep {
-            coef: T::coef(seconds, 0.0).ok_or(ConfigError::TimeStep)?,
-            seconds,
-        })
     }
+}
 
-    /// The step, s.
-    pub fn seconds(&self) -> f64 {
-        self.seconds
-    }
+/// What a mode does with one step: `Rest(n)` from `Rest(n−1)`, the gyro rates and the
+/// accelerometer's vote. Implemented by [`Article`](crate::Article),
+/// [`Rotation`](crate::Rotation) and [`AnyMode`](crate::AnyMode).
+pub trait Mode<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
+    /// Whether the step uses the turn of the rates ([`Turn`]).
+    fn turns(&self) -> bool;
+    /// Sets the mode's own state from `Rest` (a unit vector).
+    fn reset(&mut self, rest: [T; 3]);
+    /// One step. `rates`: the integrated gyro rates `[ω_x, ω_y, ω_z]`, rad/s (`None`: the
+    /// gyro reading was rejected); `turn`: their turn when [`Mode::turns`]; `vote`: the
+    /// accelerometer's unit vector, if any. Returns whether the Rz ≈ 0 fallback was taken.
+    fn step(
+        &mut self,
+        rest: &mut [T; 3],
+        rates: Option<[T; 3]>,
+        turn: Option<&Turn<T>>,
+        vote: Option<[T; 3]>,
+        k: &StepCoefs<T>,
+    ) -> bool;
 }
 
 /// What one update produced.
@@ -223,7 +153,7 @@ pub struct Output<T> {
     /// (this step used the gyro alone; before initialization, nothing changed).
     pub accel_rejected: bool,
     /// The accelerometer sample was valid but gated out (`||Racc| − 1|` above
-    /// `accel_gate_g`): this step used the gyro alone.
+    /// the gate): this step used the gyro alone.
     pub accel_gated: bool,
     /// A gyro rate was NaN or infinite; `Rgyro = Rest(n−1)` was used instead.
     pub gyro_rejected: bool,
@@ -231,267 +161,150 @@ pub struct Output<T> {
     pub initialized: bool,
 }
 
-/// Settings that do not depend on the time step, in the numeric type.
+/// The estimator: a mode `M` and its stages (`B` gyro bias, `I` integration rule, `G`
+/// acceleration gate, `L` accelerometer low-pass; `()` for a stage that is off), the weight,
+/// the coefficients of the current time step and `Rest`.
 #[derive(Clone, Copy, Debug)]
-struct Params<T: Scalar> {
-    mode: Mode,
-    form: Form,
-    trapezoid: bool,
-    rz_threshold: T,
-    axis_map: AxisMap,
-    w_gyro: f64,
-    time_constant_s: Option<f64>,
-    accel_gate: Option<T>,
-    accel_lpf_s: Option<f64>,
-    bias: Option<BiasParams<T>>,
-    /// Largest `| |R|² − 1 |` that two Newton steps bring below an LSB
-    /// (`2^-(F/4 + 2)`, fixed point only).
-    newton_limit: Option<T>,
-}
-
-#[derive(Clone, Copy, Debug)]
-struct BiasParams<T> {
-    config: GyroBias,
-    still_rate: T,
-    still_accel: T,
-}
-
-/// Constants that follow from the time step, computed when it changes (once,
-/// for a constant step).
-#[derive(Clone, Copy, Debug)]
-struct Derived<T: Scalar> {
-    /// The time step they were computed for.
-    dt: T::Coef,
-    /// `1 / (1 + wGyro)` and `wGyro / (1 + wGyro)`.
-    w_acc: T::Coef,
-    w_gyr: T::Coef,
-    /// Low-pass step `T/τ`.
-    lpf: T::Coef,
-    /// `2T·wg` and `T·wg` with `wg = wGyro/(1 + wGyro)`, `2T`, and `−1/2` (rotation mode).
-    two_dt_w_gyr: T::Coef,
-    dt_w_gyr: T::Coef,
-    two_dt: T::Coef,
-    minus_half: T::Coef,
-    /// Bias update steps `T/τ` at start-up and online.
-    bias_startup: T::Coef,
-    bias_online: T::Coef,
-    startup_steps: u32,
-    still_steps: u32,
-}
-
-/// The estimator: its settings, the constants for the current time step and
-/// the state.
-#[derive(Clone, Copy, Debug)]
-pub struct Estimator<T: Scalar> {
-    params: Params<T>,
-    derived: Option<Derived<T>>,
-    state: State<T>,
-}
-
-/// The state: `Rest(n−1)`, the previous rates (trapezoid rule), the gyro bias,
-/// the filtered accelerometer and the rest detector.
-#[derive(Clone, Copy, Debug)]
-struct State<T: Scalar> {
+pub struct Estimator<T: Scalar, M, B = (), I = (), G = (), L = ()> {
+    mode: M,
+    bias: B,
+    integration: I,
+    gate: G,
+    lowpass: L,
+    weight: WeightCoef<T>,
+    k: StepCoefs<T>,
     rest: [T; 3],
-    /// `Rest` with guard bits (rotation mode).
-    rest_acc: [T::Acc; 3],
-    /// The previous bias-corrected gyro reading, rad/s.
-    prev_gyro: [T; 3],
-    bias: [T::Acc; 3],
-    acc_lpf: [T::Acc; 3],
-    steps: u32,
-    still_steps: u32,
     initialized: bool,
 }
 
-fn finite_positive(x: f64) -> bool {
-    x.is_finite() && x > 0.0
-}
-
-impl<T: Scalar> Estimator<T> {
-    /// Validates the configuration and builds an uninitialized estimator (the
-    /// first valid accelerometer sample initializes it: `Rest(0) = Racc(0)`).
-    pub fn new(config: &Config) -> Result<Self, ConfigError> {
-        let w = config.w_gyro;
-        if !(w.is_finite() && w >= 0.0) {
-            return Err(ConfigError::WGyro);
-        }
-        let thr = config.rz_threshold;
-        if !(thr.is_finite() && (0.0..1.0).contains(&thr)) {
-            return Err(ConfigError::RzThreshold);
-        }
-        let map = config.axis_map;
-        if map.rate_axz.index > 2 || map.rate_ayz.index > 2 {
-            return Err(ConfigError::AxisIndex);
-        }
-        if !config.time_constant_s.is_none_or(finite_positive)
-            || !config.accel_lpf_s.is_none_or(finite_positive)
-        {
-            return Err(ConfigError::TimeConstant);
-        }
-        if !config.accel_gate_g.is_none_or(finite_positive) {
-            return Err(ConfigError::AccelGate);
-        }
-        let bias = match config.gyro_bias {
-            None => None,
-            Some(b) => {
-                let ok = b.startup_s.is_finite()
-                    && b.startup_s >= 0.0
-                    && b.online_tau_s.is_none_or(finite_positive)
-                    && finite_positive(b.still_rate_rad_s)
-                    && finite_positive(b.still_accel_g)
-                    && b.still_time_s.is_finite()
-                    && b.still_time_s >= 0.0;
-                if !ok {
-                    return Err(ConfigError::GyroBias);
-                }
-                Some(BiasParams {
-                    config: b,
-                    still_rate: T::from_f64(b.still_rate_rad_s),
-                    still_accel: T::from_f64(b.still_accel_g),
-                })
-            }
+impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
+    /// An uninitialized estimator of mode `mode` with weight `weight`, no stage on (the
+    /// first valid accelerometer sample initializes it: `Rest(0) = Racc(0)/|Racc(0)|`).
+    pub const fn new(mode: M, weight: Weight) -> Result<Self, ConfigError> {
+        let weight = match weight.coef::<T>() {
+            Ok(w) => w,
+            Err(e) => return Err(e),
         };
-        let est = Estimator {
-            params: Params {
-                mode: config.mode,
-                form: config.form,
-                trapezoid: config.trapezoid,
-                rz_threshold: T::from_f64(thr),
-                axis_map: map,
-                w_gyro: w,
-                time_constant_s: config.time_constant_s,
-                accel_gate: config.accel_gate_g.map(T::from_f64),
-                accel_lpf_s: config.accel_lpf_s,
-                bias,
-                newton_limit: T::FRAC_BITS
-                    .map(|f| T::from_f64(libm::ldexp(1.0, -((f / 4 + 2) as i32)))),
+        Ok(Estimator {
+            mode,
+            bias: (),
+            integration: (),
+            gate: (),
+            lowpass: (),
+            weight,
+            k: StepCoefs {
+                dt: Coef::ZERO,
+                two_dt: Coef::ZERO,
+                dt_q16: 0,
+                w_acc: Coef::ZERO,
+                w_gyr: Coef::ZERO,
             },
-            derived: None,
-            state: State {
-                rest: [T::ZERO, T::ZERO, T::ONE],
-                rest_acc: [T::ZERO, T::ZERO, T::ONE].map(T::to_acc),
-                prev_gyro: [T::ZERO; 3],
-                bias: [T::ZERO; 3].map(T::to_acc),
-                acc_lpf: [T::ZERO; 3].map(T::to_acc),
-                steps: 0,
-                still_steps: 0,
-                initialized: false,
-            },
-        };
-        // Check once that the weights are representable at a typical step.
-        est.derive(0.01).ok_or(ConfigError::NotRepresentable)?;
-        Ok(est)
-    }
-
-    /// The constants for a time step of `dt` seconds.
-    fn derive(&self, dt: f64) -> Option<Derived<T>> {
-        let p = &self.params;
-        let step = |tau: Option<f64>| (dt / tau.unwrap_or(f64::INFINITY)).min(1.0);
-        let w_acc = match p.time_constant_s {
-            Some(tau) => step(Some(tau)),
-            None => 1.0 / (1.0 + p.w_gyro),
-        };
-        let (startup_s, online, still_s) = match &p.bias {
-            Some(b) => (
-                b.config.startup_s,
-                b.config.online_tau_s,
-                b.config.still_time_s,
-            ),
-            None => (0.0, None, 0.0),
-        };
-        let steps = |s: f64| libm::ceil(s / dt).min(u32::MAX as f64) as u32;
-        Some(Derived {
-            dt: T::coef(dt, 0.0)?,
-            w_acc: T::coef(w_acc, 0.0)?,
-            w_gyr: T::coef(1.0 - w_acc, 0.0)?,
-            two_dt_w_gyr: T::coef(2.0 * dt * (1.0 - w_acc), 0.0)?,
-            dt_w_gyr: T::coef(dt * (1.0 - w_acc), 0.0)?,
-            two_dt: T::coef(2.0 * dt, 0.0)?,
-            minus_half: T::coef(-0.5, 0.0)?,
-            lpf: T::coef(step(p.accel_lpf_s), 0.0)?,
-            bias_startup: T::coef(step(Some(startup_s / 4.0)), 0.0)?,
-            bias_online: T::coef(step(online), 0.0)?,
-            startup_steps: steps(startup_s),
-            still_steps: steps(still_s),
+            rest: [T::ZERO, T::ZERO, T::ONE],
+            initialized: false,
         })
     }
+}
 
-    /// Makes the constants follow `dt`, recomputing them (in floating point)
+impl<T: Scalar, M: Copy, B: Copy, I: Copy, G: Copy, L: Copy> Estimator<T, M, B, I, G, L> {
+    /// The same estimator with the gyro-bias stage `bias`
+    /// ([`BiasEstimator`](crate::BiasEstimator)).
+    pub const fn with_bias<B2: Copy>(self, bias: B2) -> Estimator<T, M, B2, I, G, L> {
+        Estimator {
+            mode: self.mode,
+            bias,
+            integration: self.integration,
+            gate: self.gate,
+            lowpass: self.lowpass,
+            weight: self.weight,
+            k: self.k,
+            rest: self.rest,
+            initialized: self.initialized,
+        }
+    }
+    /// The same estimator with the integration rule `rule` ([`Trapezoid`](crate::Trapezoid)).
+    pub const fn with_integration<I2: Copy>(self, rule: I2) -> Estimator<T, M, B, I2, G, L> {
+        Estimator {
+            mode: self.mode,
+            bias: self.bias,
+            integration: rule,
+            gate: self.gate,
+            lowpass: self.lowpass,
+            weight: self.weight,
+            k: self.k,
+            rest: self.rest,
+            initialized: self.initialized,
+        }
+    }
+    /// The same estimator with the acceleration gate `gate` ([`AccelGate`](crate::AccelGate)).
+    pub const fn with_gate<G2: Copy>(self, gate: G2) -> Estimator<T, M, B, I, G2, L> {
+        Estimator {
+            mode: self.mode,
+            bias: self.bias,
+            integration: self.integration,
+            gate,
+            lowpass: self.lowpass,
+            weight: self.weight,
+            k: self.k,
+            rest: self.rest,
+            initialized: self.initialized,
+        }
+    }
+    /// The same estimator with the accelerometer low-pass `lowpass`
+    /// ([`AccelLowPass`](crate::AccelLowPass)).
+    pub const fn with_lowpass<L2: Copy>(self, lowpass: L2) -> Estimator<T, M, B, I, G, L2> {
+        Estimator {
+            mode: self.mode,
+            bias: self.bias,
+            integration: self.integration,
+            gate: self.gate,
+            lowpass,
+            weight: self.weight,
+            k: self.k,
+            rest: self.rest,
+            initialized: self.initialized,
+        }
+    }
+}
+
+impl<T, M, B, I, G, L> Estimator<T, M, B, I, G, L>
+where
+    T: Scalar,
+    M: Mode<T>,
+    B: GyroStage<T>,
+    I: Integration<T>,
+    G: Gate<T>,
+    L: AccelFilter<T>,
+{
+    /// Makes the coefficients follow the time step: integer multiplies for Q formats, and
     /// only when the step differs from the last one.
-    fn refresh_derived(&mut self, dt: &TimeStep<T>) {
-        if self.derived.as_ref().is_none_or(|d| d.dt != dt.coef) {
-            self.derived = self.derive(dt.seconds);
+    #[inline]
+    fn retime(&mut self, dt: TimeStep<T>) {
+        if self.k.dt == dt.coef && self.k.dt_q16 != 0 {
+            return;
         }
-    }
-
-    /// The current gyro bias estimate, rad/s (zero without bias estimation).
-    pub fn gyro_bias(&self) -> [T; 3] {
-        self.state.bias.map(T::from_acc)
-    }
-
-    /// `Rest`: the current unit "up" vector in the sensor frame (`[0, 0, 1]`
-    /// before initialization).
-    pub fn rest(&self) -> [T; 3] {
-        self.state.rest
-    }
-
-    /// Whether a valid accelerometer sample has initialized the state.
-    pub fn is_initialized(&self) -> bool {
-        self.state.initialized
-    }
-
-    /// Sets `Rest` to `v / |v|` and marks the state initialized; the previous
-    /// gyro reading (trapezoid rule) is set to `prev_gyro` (`[ω_x, ω_y, ω_z]`,
-    /// rad/s, bias already removed). Returns `false`, changing nothing, when `v`
-    /// is zero or not finite or `prev_gyro` is not finite.
-    pub fn set_state(&mut self, v: [T; 3], prev_gyro: [T; 3]) -> bool {
-        match T::normalize3(v) {
-            Some((unit, _)) if prev_gyro.iter().all(|r| r.is_finite()) => {
-                self.state.set_rest(unit);
-                self.state.prev_gyro = prev_gyro;
-                self.state.acc_lpf = unit.map(T::to_acc);
-                self.state.initialized = true;
-                true
-            }
-            _ => false,
-        }
-    }
-
-    /// The inclination of `Rest` to each axis, `[Axr, Ayr, Azr]` in radians
-    /// (`acos` of the direction cosines).
-    pub fn inclination(&self) -> [T; 3] {
-        self.state.rest.map(acos)
-    }
-
-    /// The projection angles `[Axz, Ayz]` of `Rest`, radians:
-    /// `atan2(RxEst, RzEst)` and `atan2(RyEst, RzEst)`.
-    pub fn projection_angles(&self) -> [T; 2] {
-        let [x, y, z] = self.state.rest;
-        [T::atan2(x, z), T::atan2(y, z)]
-    }
-
-    /// `[RateAxz, RateAyz]` from a gyro reading, by the axis map.
-    fn map_rates(&self, gyro: [T; 3]) -> [T; 2] {
-        let pick = |ch: GyroChannel| {
-            let v = gyro[(ch.index as usize).min(2)];
-            if ch.invert {
-                v.neg_s()
-            } else {
-                v
+        let d = dt.coef;
+        let (w_acc, w_gyr) = match self.weight {
+            WeightCoef::Constant { w_acc, w_gyr } => (w_acc, w_gyr),
+            WeightCoef::PerSecond(rate) => {
+                let w = rate.mul(d).min_one();
+                (w, w.one_minus())
             }
         };
-        [
-            pick(self.params.axis_map.rate_axz),
-            pick(self.params.axis_map.rate_ayz),
-        ]
+        self.k = StepCoefs {
+            dt: d,
+            two_dt: d.double(),
+            dt_q16: d.to_q16().max(1),
+            w_acc,
+            w_gyr,
+        };
+        self.bias.retime(&self.k);
+        self.lowpass.retime(&self.k);
     }
 
     /// One step of the filter.
     ///
     /// * `accel`: `Racc(n)`, the accelerometer reading, g, sensor frame.
-    /// * `gyro`: the gyro reading `[ω_x, ω_y, ω_z]`, rad/s, sensor frame;
-    ///   in article mode the axis map picks `RateAxz`, `RateAyz` from it.
+    /// * `gyro`: the gyro reading `[ω_x, ω_y, ω_z]`, rad/s, sensor frame.
     /// * `dt`: `T`, the time since the previous sample.
     ///
     /// Never panics. Bad samples have a defined outcome, flagged in the output,
@@ -501,38 +314,34 @@ impl<T: Scalar> Estimator<T> {
     /// * a gyro rate NaN or infinite: `Rgyro = Rest(n−1)`, and the previous
     ///   rates and the bias are kept;
     /// * the first valid accelerometer sample sets `Rest = Racc / |Racc|`.
-    pub fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: &TimeStep<T>) -> Output<T> {
+    pub fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: TimeStep<T>) -> Output<T> {
         let acc = T::normalize3(accel);
-        let gyro_ok = gyro.iter().all(|g| g.is_finite());
+        let [gx, gy, gz] = gyro;
+        let gyro_ok = gx.is_finite() && gy.is_finite() && gz.is_finite();
         let mut out = Output {
-            rest: self.state.rest,
-            accel_norm: acc.map_or(T::ZERO, |(_, n)| n),
+            rest: self.rest,
+            accel_norm: match acc {
+                Some((_, n)) => n,
+                None => T::ZERO,
+            },
             fallback: false,
             accel_rejected: acc.is_none(),
             accel_gated: false,
             gyro_rejected: !gyro_ok,
-            initialized: self.state.initialized,
+            initialized: self.initialized,
         };
-        self.refresh_derived(dt);
-        let Some(d) = self.derived.as_ref() else {
-            return out; // unreachable: new() checked the constants can be built
-        };
+        self.retime(dt);
         let gyro = if gyro_ok {
-            self.state
-                .track_bias(&self.params, gyro, acc.map(|(_, n)| n), d);
-            sub3(gyro, self.gyro_bias())
+            self.bias.correct(gyro, acc.map(|(_, n)| n), &self.k)
         } else {
             gyro
         };
-        self.state.steps = self.state.steps.saturating_add(1);
 
-        if !self.state.initialized {
+        if !self.initialized {
             if let Some((unit, _)) = acc {
-                self.state.set_rest(unit);
-                self.state.acc_lpf = accel.map(T::to_acc);
-                self.state.initialized = true;
+                self.set_rest(unit, accel);
                 if gyro_ok {
-                    self.state.prev_gyro = gyro;
+                    self.integration.reset(gyro);
                 }
                 out.rest = unit;
                 out.initialized = true;
@@ -540,273 +349,215 @@ impl<T: Scalar> Estimator<T> {
             return out;
         }
 
-        // The rates of this step (trapezoid: the mean of this and the previous).
-        let rates = if self.params.trapezoid && gyro_ok {
-            [0, 1, 2].map(|i| gyro[i].half().add_s(self.state.prev_gyro[i].half()))
+        // The rates of this step (e.g. trapezoid: the mean of this and the previous).
+        let rates = if gyro_ok {
+            Some(self.integration.rates(gyro))
         } else {
-            gyro
+            None
         };
-        if gyro_ok {
-            self.state.prev_gyro = gyro;
-        }
-
-        // The accelerometer's vote: the sample, unless gated out, or its low-pass
-        // in the gyro-turned frame.
-        let gated = match (&acc, self.params.accel_gate) {
-            (Some((_, n)), Some(gate)) => n.sub_s(T::ONE).abs_s() > gate,
-            _ => false,
+        let gated = match acc {
+            Some((_, n)) => self.gate.rejects(n),
+            None => false,
         };
         out.accel_gated = gated;
         let usable = acc.is_some() && !gated;
-        let turning = (gyro_ok
-            && (self.params.mode == Mode::Rotation || self.params.accel_lpf_s.is_some()))
-        .then(|| Rates::new(rates, &d.dt));
-        let vote = if self.params.accel_lpf_s.is_some() {
-            let mut lpf = self.state.acc_lpf;
-            if let Some(w) = &turning {
-                lpf = turn(lpf, lpf.map(T::from_acc), w, &d.two_dt, &d.dt);
-            }
-            let vote = if usable {
-                let now = lpf.map(T::from_acc);
-                lpf = [0, 1, 2].map(|i| T::acc_mul_add(lpf[i], accel[i].sub_s(now[i]), &d.lpf));
-                T::normalize3(lpf.map(T::from_acc)).map(|(u, _)| u)
-            } else {
-                None
-            };
-            self.state.acc_lpf = lpf;
-            vote
-        } else {
-            acc.map(|(u, _)| u).filter(|_| usable)
+        let turn = match rates {
+            Some(w) if self.mode.turns() || self.lowpass.turns() => Some(Turn::new(w, self.k.dt)),
+            _ => None,
         };
-
-        if !gyro_ok {
-            // Rgyro = Rest(n-1): the average moves Rest toward the vote alone.
-            self.state.blend(vote, self.state.rest, d);
-        } else {
-            match self.params.mode {
-                Mode::Article => {
-                    let rgyro = match self.rgyro(self.map_rates(rates), dt) {
-                        Some(r) => r,
-                        None => {
-                            out.fallback = true;
-                            self.state.rest
-                        }
-                    };
-                    self.state.blend(vote, rgyro, d);
-                }
-                Mode::Rotation => match &turning {
-                    Some(w) => self.state.rotation_step(&self.params, vote, w, d),
-                    None => self.state.blend(vote, self.state.rest, d), // unreachable: gyro_ok
-                },
-            }
-        }
-        out.rest = self.state.rest;
+        let vote = self
+            .lowpass
+            .vote(accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
+        out.fallback = self
+            .mode
+            .step(&mut self.rest, rates, turn.as_ref(), vote, &self.k);
+        out.rest = self.rest;
         out
     }
 
-    /// The article's steps 1–4 from the current state: `Rgyro`, the estimate of
-    /// the gyro alone, from `Rest(n−1)` and `rates = [RateAxz, RateAyz]` (rad/s,
-    /// already mapped and averaged), or `None` when the fallback applies
-    /// (`|RzEst(n−1)|`, or `|cos|` of an integrated angle, below the threshold).
-    pub fn rgyro(&self, rates: [T; 2], dt: &TimeStep<T>) -> Option<[T; 3]> {
-        let [rx, ry, rz] = self.state.rest;
-        let thr = self.params.rz_threshold;
-        if rz.abs_s() < thr {
-            return None;
-        }
-        // 1-2. Axz(n) = atan2(RxEst, RzEst) + RateAxz·T, likewise Ayz.
-        let axz = T::atan2(rx, rz).add_s(rates[0].mul_add_coef(&dt.coef));
-        let ayz = T::atan2(ry, rz).add_s(rates[1].mul_add_coef(&dt.coef));
-        let (s1, c1) = axz.sin_cos();
-        let (s2, c2) = ayz.sin_cos();
-        if c1.abs_s() < thr || c2.abs_s() < thr {
-            return None;
-        }
-        // 3. The unbounded ratios (tan, cot, sec) are kept as numerator and
-        //    denominator: 1/√(1 + (n/d)²) = |d| / √(n² + d²) = |d̂| with
-        //    (n̂, d̂) = (n, d)/hypot(n, d). Nothing leaves [−2, 2] in fixed point.
-        let (gx, gy) = match self.params.form {
-            // cos(Axz)·tan(Ayz) = cos(Axz)·sin(Ayz) / cos(Ayz)
-            Form::SinTan => {
-                let (_, dx) = T::normalize2(c1.mul_s(s2), c2)?;
-                let (_, dy) = T::normalize2(c2.mul_s(s1), c1)?;
-                (s1.mul_s(dx.abs_s()), s2.mul_s(dy.abs_s()))
+    fn set_rest(&mut self, unit: [T; 3], accel: [T; 3]) {
+        self.rest = unit;
+        self.mode.reset(unit);
+        self.lowpass.reset(accel);
+        self.initialized = true;
+    }
+
+    /// `Rest`: the current unit "up" vector in the sensor frame (`[0, 0, 1]`
+    /// before initialization).
+    pub fn rest(&self) -> [T; 3] {
+        self.rest
+    }
+
+    /// Whether a valid accelerometer sample has initialized the state.
+    pub fn is_initialized(&self) -> bool {
+        self.initialized
+    }
+
+    /// Forgets the estimate (and the stages' state, the gyro bias included): the next valid
+    /// accelerometer sample initializes it again. The settings are kept.
+    pub fn reset(&mut self) {
+        self.rest = [T::ZERO, T::ZERO, T::ONE];
+        self.initialized = false;
+        self.mode.reset(self.rest);
+        self.bias.reset();
+        self.integration.reset([T::ZERO; 3]);
+        self.lowpass.reset(self.rest);
+    }
+
+    /// The current gyro bias estimate, rad/s (zero without a bias stage).
+    pub fn gyro_bias(&self) -> [T; 3] {
+        self.bias.bias()
+    }
+
+    /// Sets the gyro bias estimate, rad/s (no effect without a bias stage).
+    pub fn set_gyro_bias(&mut self, bias: [T; 3]) {
+        self.bias.set_bias(bias);
+    }
+
+    /// Sets `Rest` to `v / |v|` and marks the state initialized; the previous
+    /// gyro reading (trapezoid rule) is set to `prev_gyro` (`[ω_x, ω_y, ω_z]`,
+    /// rad/s, bias already removed). Returns `false`, changing nothing, when `v`
+    /// is zero or not finite or `prev_gyro` is not finite.
+    pub fn set_state(&mut self, v: [T; 3], prev_gyro: [T; 3]) -> bool {
+        let [px, py, pz] = prev_gyro;
+        match T::normalize3(v) {
+            Some((unit, _)) if px.is_finite() && py.is_finite() && pz.is_finite() => {
+                self.set_rest(unit, unit);
+                self.integration.reset(prev_gyro);
+                true
             }
-            // cot(Axz)·sec(Ayz) = cos(Axz) / (sin(Axz)·cos(Ayz)); the article's
-            // form is the magnitude only: its sign is sign(sin Axz).
-            Form::CotSec => {
-                let (_, dx) = T::normalize2(c1, s1.mul_s(c2))?;
-                let (_, dy) = T::normalize2(c2, s2.mul_s(c1))?;
-                (with_sign(dx.abs_s(), s1), with_sign(dy.abs_s(), s2))
-            }
-        };
-        // 4. RzGyro = sign(RzEst(n−1))·√(1 − RxGyro² − RyGyro²), radicand ≥ 0.
-        let radicand = T::ONE.sub_s(gx.mul_s(gx)).sub_s(gy.mul_s(gy));
-        let gz = with_sign(radicand.sqrt(), rz);
-        Some([gx, gy, gz])
+            _ => false,
+        }
+    }
+
+    /// The inclination of `Rest` to each axis, `[Axr, Ayr, Azr]` in radians
+    /// (`acos` of the direction cosines).
+    pub fn inclination(&self) -> [T; 3] {
+        self.rest.map(acos)
+    }
+
+    /// The projection angles `[Axz, Ayz]` of `Rest`, radians:
+    /// `atan2(RxEst, RzEst)` and `atan2(RyEst, RzEst)`.
+    pub fn projection_angles(&self) -> [T; 2] {
+        let [x, y, z] = self.rest;
+        [T::atan2(x, z), T::atan2(y, z)]
+    }
+
+    /// The mode, with its settings.
+    pub fn mode(&self) -> &M {
+        &self.mode
+    }
+
+    /// The coefficients of the last time step (zero before the first update).
+    pub fn step_coefs(&self) -> &StepCoefs<T> {
+        &self.k
     }
 }
 
-impl<T: Scalar> State<T> {
-    /// Sets `Rest` (a unit vector) and its accumulator.
-    fn set_rest(&mut self, unit: [T; 3]) {
-        self.rest = unit;
-        self.rest_acc = unit.map(T::to_acc);
-    }
+/// Any estimator, whatever its mode and stages: what generic host code (the study, the
+/// benches, the cost harness) drives.
+pub trait TiltFilter<T: Scalar> {
+    /// One step: see [`Estimator::update`].
+    fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: TimeStep<T>) -> Output<T>;
+    /// `Rest`, the current unit "up" vector in the sensor frame.
+    fn rest(&self) -> [T; 3];
+}
 
-    /// Steps 6–7: `Rest(n) = (Racc + Rgyro·wGyro) / (1 + wGyro)`, normalized.
-    fn blend(&mut self, vote: Option<[T; 3]>, rgyro: [T; 3], d: &Derived<T>) {
-        let mixed = match vote {
-            Some(a) => [0, 1, 2].map(|i| {
-                a[i].mul_add_coef(&d.w_acc)
-                    .add_s(rgyro[i].mul_add_coef(&d.w_gyr))
-            }),
-            None => rgyro,
-        };
-        if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
-            self.set_rest(unit);
-        }
+impl<T, M, B, I, G, L> TiltFilter<T> for Estimator<T, M, B, I, G, L>
+where
+    T: Scalar,
+    M: Mode<T>,
+    B: GyroStage<T>,
+    I: Integration<T>,
+    G: Gate<T>,
+    L: AccelFilter<T>,
+{
+    #[inline]
+    fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: TimeStep<T>) -> Output<T> {
+        Estimator::update(self, accel, gyro, dt)
     }
-
-    /// The rotation mode's step, in the accumulator's precision:
-    /// `Rest(n) = normalize(wa·Racc + wg·Rgyro)` with `Rgyro = R + R×d + ½(R×d)×d`,
-    /// the turn of `R` by `d = ω·T` to second order (a third-order term was
-    /// measured to change nothing on BROAD), which to first order in the weights
-    /// is `R + wg·(Rgyro − R) + wa·(Racc − R)`. The first-order turn and the
-    /// correction are added to the accumulator (so increments below an LSB are
-    /// kept); the length is then pulled back to 1 by a Newton step,
-    /// `R ← R − R·(|R|² − 1)/2`, and the output is normalized exactly.
-    fn rotation_step(
-        &mut self,
-        p: &Params<T>,
-        vote: Option<[T; 3]>,
-        rates: &Rates<T>,
-        d: &Derived<T>,
-    ) {
-        let r = self.rest;
-        // `rest` is the accumulator rounded (set_rest or the Newton steps below keep them so).
-        let mut acc = turn(self.rest_acc, r, rates, &d.two_dt_w_gyr, &d.dt_w_gyr);
-        if let Some(a) = vote {
-            for i in 0..3 {
-                acc[i] = T::acc_mul_add(acc[i], a[i].sub_s(r[i]), &d.w_acc);
-            }
-        }
-        // Back to unit length. Near 1 (the usual case), two Newton steps on the
-        // accumulator, R ← R − R·(|R|² − 1)/2, which leave |R| − 1 below an LSB;
-        // otherwise (and always for floats) an exact normalization.
-        let mut now = acc.map(T::from_acc);
-        let mut len_err = dot(now, now).sub_s(T::ONE);
-        match p.newton_limit {
-            Some(limit) if len_err.abs_s() <= limit => {
-                for _ in 0..2 {
-                    for i in 0..3 {
-                        acc[i] = T::acc_mul_add(acc[i], now[i].mul_s(len_err), &d.minus_half);
-                    }
-                    now = acc.map(T::from_acc);
-                    len_err = dot(now, now).sub_s(T::ONE);
-                }
-                self.rest = now;
-                self.rest_acc = acc;
-            }
-            _ => match T::normalize3(now) {
-                Some((unit, _)) => self.set_rest(unit),
-                None => self.rest_acc = self.rest.map(T::to_acc),
-            },
-        }
+    fn rest(&self) -> [T; 3] {
+        self.rest
     }
+}
 
-    /// The rest detector and the bias update, on a valid gyro reading.
-    fn track_bias(&mut self, p: &Params<T>, gyro: [T; 3], accel_norm: Option<T>, d: &Derived<T>) {
-        let Some(b) = &p.bias else {
-            return;
-        };
-        let dev = sub3(gyro, self.bias.map(T::from_acc));
-        let still = dev.iter().all(|x| x.abs_s() < b.still_rate)
-            && accel_norm.is_some_and(|n| n.sub_s(T::ONE).abs_s() < b.still_accel);
-        self.still_steps = if still {
-            self.still_steps.saturating_add(1)
-        } else {
-            0
-        };
-        let step = if self.steps < d.startup_steps {
-            &d.bias_startup
-        } else if b.config.online_tau_s.is_some() && self.still_steps >= d.still_steps {
-            &d.bias_online
-        } else {
-            return;
-        };
-        if still {
-            self.bias = [0, 1, 2].map(|i| T::acc_mul_add(self.bias[i], dev[i], step));
+/// Steps 6–7 of the article: `Rest(n) = (Racc·1 + Rgyro·wGyro) / (1 + wGyro)`, normalized
+/// (`Rest(n) = Rgyro` without a vote).
+#[inline]
+pub(crate) fn blend<T: Scalar>(
+    rest: &mut [T; 3],
+    vote: Option<[T; 3]>,
+    rgyro: [T; 3],
+    k: &StepCoefs<T>,
+) {
+    let mixed = match vote {
+        Some([ax, ay, az]) => {
+            let [rx, ry, rz] = rgyro;
+            [
+                ax.mul_coef(k.w_acc).add_s(rx.mul_coef(k.w_gyr)),
+                ay.mul_coef(k.w_acc).add_s(ry.mul_coef(k.w_gyr)),
+                az.mul_coef(k.w_acc).add_s(rz.mul_coef(k.w_gyr)),
+            ]
         }
+        None => rgyro,
+    };
+    if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
+        *rest = unit;
     }
 }
 
 /// `a − b`, per component.
 #[inline]
-fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+pub(crate) fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [a[0].sub_s(b[0]), a[1].sub_s(b[1]), a[2].sub_s(b[2])]
-}
-
-/// Turns an accumulated vector `v` (whose rounded value is `now`) fixed in the earth frame as the sensor turns
-/// at `w` (rad/s) for a step `T`: `v + k1·(v×ω/2) + k2·(v×ω/2)×(ω·T)`. With
-/// `k1 = 2T`, `k2 = T` this is the turn to second order, `v + v×d + ½(v×d)×d`
-/// with `d = ω·T` (`dv/dt = −ω × v`); the rotation mode scales both by its
-/// weight. `ω/2` keeps `|v×ω/2|` inside a ±8 format for any `ω` it can hold;
-/// the second term is formed from `v×ω`, not `v×d` (a few LSB at slow rates),
-/// to keep its precision; without it the part of `v` across `ω` would grow by
-/// `|d|²/2` per step and tilt the vector.
-#[inline]
-fn turn<T: Scalar>(
-    v: [T::Acc; 3],
-    now: [T; 3],
-    w: &Rates<T>,
-    k1: &T::Coef,
-    k2: &T::Coef,
-) -> [T::Acc; 3] {
-    let first = cross(now, w.half); // v × ω/2
-    let second = cross(first, w.step);
-    [0, 1, 2].map(|i| T::acc_mul_add(T::acc_mul_add(v[i], first[i], k1), second[i], k2))
-}
-
-/// The gyro rates of one step in the two forms [`turn`] uses, computed once per
-/// step for the estimate and the accelerometer low-pass.
-struct Rates<T> {
-    /// `ω/2`, rad/s.
-    half: [T; 3],
-    /// `d = ω·T`, rad.
-    step: [T; 3],
-}
-
-impl<T: Scalar> Rates<T> {
-    fn new(w: [T; 3], dt: &T::Coef) -> Self {
-        Rates {
-            half: w.map(T::half),
-            step: w.map(|x| x.mul_add_coef(dt)),
-        }
-    }
 }
 
 /// `a × b`.
 #[inline]
-fn cross<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+pub(crate) fn cross<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
+    let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
     [
-        a[1].mul_s(b[2]).sub_s(a[2].mul_s(b[1])),
-        a[2].mul_s(b[0]).sub_s(a[0].mul_s(b[2])),
-        a[0].mul_s(b[1]).sub_s(a[1].mul_s(b[0])),
+        a1.mul_s(b2).sub_s(a2.mul_s(b1)),
+        a2.mul_s(b0).sub_s(a0.mul_s(b2)),
+        a0.mul_s(b1).sub_s(a1.mul_s(b0)),
     ]
 }
 
 /// `a · b`.
 #[inline]
-fn dot<T: Scalar>(a: [T; 3], b: [T; 3]) -> T {
-    a[0].mul_s(b[0])
-        .add_s(a[1].mul_s(b[1]))
-        .add_s(a[2].mul_s(b[2]))
+pub(crate) fn dot<T: Scalar>(a: [T; 3], b: [T; 3]) -> T {
+    let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
+    a0.mul_s(b0).add_s(a1.mul_s(b1)).add_s(a2.mul_s(b2))
+}
+
+/// Turns an accumulated vector `v` (whose rounded value is `now`) fixed in the earth frame
+/// as the sensor turns by `w` over a step `T`: `v + k1·(v×ω/2) + k2·(v×ω/2)×(ω·T)`. With
+/// `k1 = 2T`, `k2 = T` this is the turn to second order, `v + v×d + ½(v×d)×d` with
+/// `d = ω·T` (`dv/dt = −ω × v`). `ω/2` keeps `|v×ω/2|` inside a ±8 format for any `ω` it
+/// can hold; the second term is formed from `v×ω`, not `v×d` (a few LSB at slow rates), to
+/// keep its precision; without it the part of `v` across `ω` would grow by `|d|²/2` per
+/// step and tilt the vector.
+#[inline]
+pub(crate) fn turn<T: Scalar>(
+    v: [T::Acc; 3],
+    now: [T; 3],
+    w: &Turn<T>,
+    k1: Coef<T>,
+    k2: Coef<T>,
+) -> [T::Acc; 3] {
+    let [f0, f1, f2] = cross(now, w.half); // v × ω/2
+    let [s0, s1, s2] = cross([f0, f1, f2], w.step);
+    let [v0, v1, v2] = v;
+    [
+        T::acc_mul_coef(T::acc_mul_coef(v0, f0, k1), s0, k2),
+        T::acc_mul_coef(T::acc_mul_coef(v1, f1, k1), s1, k2),
+        T::acc_mul_coef(T::acc_mul_coef(v2, f2, k1), s2, k2),
+    ]
 }
 
 /// `|magnitude|` with the sign of `sign_of` (+ for zero).
 #[inline]
-fn with_sign<T: Scalar>(magnitude: T, sign_of: T) -> T {
+pub(crate) fn with_sign<T: Scalar>(magnitude: T, sign_of: T) -> T {
     if sign_of < T::ZERO {
         magnitude.neg_s()
     } else {

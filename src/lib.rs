@@ -6,27 +6,32 @@
 //! implementation runs on `f32`, `f64` and Q-format fixed point (the [`fixed`]
 //! crate), for chips as small as an 8-bit AVR or an FPU-less Cortex-M0.
 //!
-//! * [`scalar`]: the numeric types ([`Scalar`]).
+//! * [`scalar`]: the numeric types ([`Scalar`]) and their compile-time values.
 //! * [`units`]: raw ADC or digital counts to g and rad/s (Eq. 2, Eq. 3).
-//! * [`estimator`]: the filter ([`Estimator`]), its settings and its output: the
-//!   article's method ([`Mode::Article`], form A or B) and, beyond the article, a
-//!   trig-free rotation update ([`Mode::Rotation`], [`Config::rotation`]) with gyro
-//!   bias estimation, acceleration gating and an accelerometer low-pass.
+//! * [`time`]: the time step, from a rate, a value or timer ticks.
+//! * [`estimator`]: the shared kernel ([`Estimator`], [`Weight`], [`Output`]).
+//! * [`article`]: the article's mode ([`Article`], form A or B).
+//! * [`rotation`]: beyond the article, a trig-free rotation update ([`Rotation`]).
+//! * [`stages`]: optional stages, zero-sized when off: gyro bias, trapezoid rule,
+//!   acceleration gate, accelerometer low-pass.
+//! * [`presets`]: the named configurations; [`config`]: settings chosen at run time.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
 //!
 //! Units: accelerations in g, angular rates in rad/s, time in s, angles in rad.
-//! `#![no_std]`, no allocation, no `unsafe`; nothing in the library panics.
+//! `#![no_std]`, no allocation, no `unsafe`; nothing in the library panics. Every
+//! constructor is a `const fn`: a firmware builds its estimator at compile time and
+//! links no floating-point code for a Q format.
 //!
 //! ```
-//! use inclino::{Config, Estimator, TimeStep};
-//! use fixed::types::I16F16;
+//! use inclino::fixed::types::I16F16;
+//! use inclino::{presets, TimeStep};
 //!
-//! let mut est = Estimator::<I16F16>::new(&Config::default())?;
-//! let dt = TimeStep::from_seconds(0.01)?;
+//! let mut est = presets::article::<I16F16>()?;
+//! let dt = TimeStep::from_hz(100)?;
 //! let q = I16F16::from_num;
 //! // accelerometer in g, gyro in rad/s, both in the sensor frame
-//! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], &dt);
-//! let out = est.update([q(0.1), q(0.0), q(0.99)], [q(0.0), q(-0.2), q(0.0)], &dt);
+//! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], dt);
+//! let out = est.update([q(0.1), q(0.0), q(0.99)], [q(0.0), q(-0.2), q(0.0)], dt);
 //! assert!(out.rest[0] > 0 && !out.fallback);
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
@@ -36,17 +41,29 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+/// The `fixed` crate, so users name `inclino::fixed::types::I16F16` without matching versions.
+pub use fixed;
+
+pub mod article;
+pub mod config;
 pub mod error;
 pub mod estimator;
+pub mod presets;
 pub mod qmath;
+pub mod rotation;
 pub mod scalar;
+pub mod stages;
+pub mod time;
 pub mod units;
 
+pub use article::{Article, AxisMap, Form, GyroChannel};
+pub use config::{AnyMode, Config, DynEstimator, ModeConfig};
 pub use error::{ConfigError, ReadingError};
-pub use estimator::{
-    AxisMap, Config, Estimator, Form, GyroBias, GyroChannel, Mode, Output, TimeStep,
-};
-pub use scalar::Scalar;
+pub use estimator::{Estimator, Mode, Output, TiltFilter, Weight};
+pub use rotation::Rotation;
+pub use scalar::{Coef, Scalar, Value};
+pub use stages::{AccelGate, AccelLowPass, BiasEstimator, GyroBias, Trapezoid};
+pub use time::{TickClock, TimeStep};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -15,7 +15,7 @@
 //! specified in deg/s whose output must be rad/s.
 
 use crate::error::{ConfigError, ReadingError};
-use crate::scalar::Scalar;
+use crate::scalar::{CountCoef, Scalar};
 
 /// Output factor for an accelerometer whose sensitivity is given per g: values in g.
 pub const G: f64 = 1.0;
@@ -54,19 +54,19 @@ pub struct DigitalChannel {
 /// `output_per_unit`). Out-of-range values of `T` saturate.
 #[derive(Clone, Copy, Debug)]
 pub struct Converter<T: Scalar> {
-    coef: T::Coef,
+    coef: CountCoef<T>,
     min_count: i32,
     max_count: i32,
 }
 
-fn positive_finite(x: f64) -> bool {
+const fn positive_finite(x: f64) -> bool {
     x.is_finite() && x > 0.0
 }
 
 impl<T: Scalar> Converter<T> {
     /// A converter for an analog channel behind an ADC (Eq. 2, Eq. 3).
-    pub fn analog(ch: &AnalogChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
-        if !(1..=24).contains(&ch.adc_bits) {
+    pub const fn analog(ch: &AnalogChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
+        if ch.adc_bits < 1 || ch.adc_bits > 24 {
             return Err(ConfigError::BitDepth);
         }
         if !positive_finite(ch.vref_v) {
@@ -83,16 +83,19 @@ impl<T: Scalar> Converter<T> {
         let per_volt = sign * output_per_unit / ch.sensitivity_v_per_unit;
         let k = ch.vref_v / full_scale * per_volt;
         let b = -ch.zero_level_v * per_volt;
-        Ok(Converter {
-            coef: T::count_coef(k, b).ok_or(ConfigError::NotRepresentable)?,
-            min_count: 0,
-            max_count: full_scale as i32,
-        })
+        match CountCoef::from_f64(k, b) {
+            Some(coef) => Ok(Converter {
+                coef,
+                min_count: 0,
+                max_count: full_scale as i32,
+            }),
+            None => Err(ConfigError::NotRepresentable),
+        }
     }
 
     /// A converter for a digital sensor's signed counts.
-    pub fn digital(ch: &DigitalChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
-        if !(2..=32).contains(&ch.bits) {
+    pub const fn digital(ch: &DigitalChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
+        if ch.bits < 2 || ch.bits > 32 {
             return Err(ConfigError::BitDepth);
         }
         if !positive_finite(ch.counts_per_unit) || !positive_finite(output_per_unit) {
@@ -108,29 +111,42 @@ impl<T: Scalar> Converter<T> {
         }
         let sign = if ch.invert { -1.0 } else { 1.0 };
         let k = sign * output_per_unit / ch.counts_per_unit;
-        Ok(Converter {
-            coef: T::count_coef(k, -ch.zero_counts * k).ok_or(ConfigError::NotRepresentable)?,
-            min_count,
-            max_count,
-        })
+        match CountCoef::from_f64(k, -ch.zero_counts * k) {
+            Some(coef) => Ok(Converter {
+                coef,
+                min_count,
+                max_count,
+            }),
+            None => Err(ConfigError::NotRepresentable),
+        }
     }
 
     /// Converts one reading; counts outside the sensor's range are an error.
     #[inline]
-    pub fn convert(&self, counts: i32) -> Result<T, ReadingError> {
+    pub fn convert(&self, counts: impl Into<i32>) -> Result<T, ReadingError> {
+        let counts = counts.into();
         if counts > self.max_count {
             Err(ReadingError::AboveFullScale)
         } else if counts < self.min_count {
             Err(ReadingError::BelowRange)
         } else {
-            Ok(T::count_mul_add(counts, &self.coef))
+            Ok(self.coef.apply(counts))
         }
     }
 
     /// Converts one reading, clamping counts outside the sensor's range to it.
     #[inline]
-    pub fn convert_clamped(&self, counts: i32) -> T {
-        T::count_mul_add(counts.clamp(self.min_count, self.max_count), &self.coef)
+    pub fn convert_clamped(&self, counts: impl Into<i32>) -> T {
+        let counts = counts.into();
+        // min ≤ max by construction; written out, not `clamp`, so no assertion is linked.
+        let c = if counts > self.max_count {
+            self.max_count
+        } else if counts < self.min_count {
+            self.min_count
+        } else {
+            counts
+        };
+        self.coef.apply(c)
     }
 }
 

@@ -1,0 +1,187 @@
+//! Settings chosen at run time, for host code (studies, tools, tests): one [`Config`] value
+//! builds a [`DynEstimator`], the same generic estimator with each stage an `Option` and the
+//! mode an enum. Firmware names its stages in the type instead (see [`crate::presets`]) and
+//! links only what it uses.
+
+use crate::article::{Article, AxisMap, Form};
+use crate::error::ConfigError;
+use crate::estimator::{Estimator, Mode, StepCoefs, Turn, Weight};
+use crate::rotation::Rotation;
+use crate::scalar::Scalar;
+use crate::stages::{AccelGate, AccelLowPass, BiasEstimator, GyroBias, Trapezoid};
+
+/// The mode and its own settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ModeConfig {
+    /// The article's method ([`Article`]).
+    Article {
+        /// Form A or form B for `RxGyro`, `RyGyro`.
+        form: Form,
+        /// The Rz ≈ 0 fallback threshold, unit-vector units in `[0, 1)`.
+        rz_threshold: f64,
+        /// Which gyro channels give `RateAxz` and `RateAyz`.
+        axis_map: AxisMap,
+    },
+    /// The rotation update ([`Rotation`]).
+    Rotation,
+}
+
+impl ModeConfig {
+    /// The article as written: form A, threshold 0.01, right-handed axes.
+    pub const ARTICLE: ModeConfig = ModeConfig::Article {
+        form: Form::SinTan,
+        rz_threshold: 0.01,
+        axis_map: AxisMap::RIGHT_HANDED,
+    };
+}
+
+/// Estimator settings, validated by [`Config::build`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// The article's method or the rotation update, with its settings.
+    pub mode: ModeConfig,
+    /// How much the gyro is trusted over the accelerometer.
+    pub weight: Weight,
+    /// Integrate the mean of this and the previous rate ([`Trapezoid`]).
+    pub trapezoid: bool,
+    /// Estimate and subtract the gyro bias ([`BiasEstimator`]; `None`: rates as given).
+    pub gyro_bias: Option<GyroBias>,
+    /// Ignore the accelerometer where `||Racc| − 1|` exceeds this, g ([`AccelGate`]).
+    pub accel_gate_g: Option<f64>,
+    /// Low-pass the accelerometer with this time constant, s, in the gyro-turned frame
+    /// ([`AccelLowPass`]).
+    pub accel_lpf_s: Option<f64>,
+}
+
+impl Config {
+    /// The article: form A, `wGyro = 10`, no trapezoid, threshold 0.01, right-handed axes,
+    /// no stage.
+    pub const ARTICLE: Config = Config {
+        mode: ModeConfig::ARTICLE,
+        weight: Weight::WGyro(10.0),
+        trapezoid: false,
+        gyro_bias: None,
+        accel_gate_g: None,
+        accel_lpf_s: None,
+    };
+
+    /// The rotation mode with the settings tuned on the five BROAD trials
+    /// (docs/BEYOND.md): `τ = 1 s`, the accelerometer low-passed with 1.5 s in
+    /// the gyro-turned frame, gyro bias estimation with its defaults, trapezoid rule.
+    pub const ROTATION: Config = Config {
+        mode: ModeConfig::Rotation,
+        weight: Weight::TimeConstant(1.0),
+        trapezoid: true,
+        gyro_bias: Some(GyroBias::DEFAULT),
+        accel_gate_g: None,
+        accel_lpf_s: Some(1.5),
+    };
+
+    /// [`Config::ROTATION`].
+    pub const fn rotation() -> Self {
+        Self::ROTATION
+    }
+
+    /// Validates the settings and builds the estimator.
+    pub const fn build<T: Scalar>(&self) -> Result<DynEstimator<T>, ConfigError> {
+        let mode = match self.mode {
+            ModeConfig::Article {
+                form,
+                rz_threshold,
+                axis_map,
+            } => match Article::new(form, rz_threshold, axis_map) {
+                Ok(a) => AnyMode::Article(a),
+                Err(e) => return Err(e),
+            },
+            ModeConfig::Rotation => AnyMode::Rotation(Rotation::new()),
+        };
+        let bias = match self.gyro_bias {
+            Some(b) => match BiasEstimator::new(b) {
+                Ok(b) => Some(b),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
+        let gate = match self.accel_gate_g {
+            Some(g) => match AccelGate::new(g) {
+                Ok(g) => Some(g),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
+        let lowpass = match self.accel_lpf_s {
+            Some(t) => match AccelLowPass::new(t) {
+                Ok(l) => Some(l),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
+        let integration = if self.trapezoid {
+            Some(Trapezoid::new())
+        } else {
+            None
+        };
+        match Estimator::new(mode, self.weight) {
+            Ok(e) => Ok(e
+                .with_bias(bias)
+                .with_integration(integration)
+                .with_gate(gate)
+                .with_lowpass(lowpass)),
+            Err(e) => Err(e),
+        }
+    }
+}
+
+impl Default for Config {
+    /// [`Config::ARTICLE`].
+    fn default() -> Self {
+        Self::ARTICLE
+    }
+}
+
+/// The estimator whose mode and stages are chosen at run time (by a [`Config`]).
+pub type DynEstimator<T> = Estimator<
+    T,
+    AnyMode<T>,
+    Option<BiasEstimator<T>>,
+    Option<Trapezoid<T>>,
+    Option<AccelGate<T>>,
+    Option<AccelLowPass<T>>,
+>;
+
+/// A mode chosen at run time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyMode<T: Scalar> {
+    /// The article's method.
+    Article(Article<T>),
+    /// The rotation update.
+    Rotation(Rotation<T>),
+}
+
+impl<T: Scalar> Mode<T> for AnyMode<T> {
+    fn turns(&self) -> bool {
+        match self {
+            AnyMode::Article(m) => m.turns(),
+            AnyMode::Rotation(m) => m.turns(),
+        }
+    }
+    fn reset(&mut self, rest: [T; 3]) {
+        match self {
+            AnyMode::Article(m) => m.reset(rest),
+            AnyMode::Rotation(m) => m.reset(rest),
+        }
+    }
+    fn step(
+        &mut self,
+        rest: &mut [T; 3],
+        rates: Option<[T; 3]>,
+        turn: Option<&Turn<T>>,
+        vote: Option<[T; 3]>,
+        k: &StepCoefs<T>,
+    ) -> bool {
+        match self {
+            AnyMode::Article(m) => m.step(rest, rates, turn, vote, k),
+            AnyMode::Rotation(m) => m.step(rest, rates, turn, vote, k),
+        }
+    }
+}

@@ -1,0 +1,554 @@
+//! Values and coefficients of a numeric type computed by `const fn`, so that a firmware can
+//! build its whole set-up at compile time and link no floating-point code.
+//!
+//! A generic `const fn` cannot call the [`Scalar`] trait's methods, so these types hold the
+//! *bits* of their value in a layout every type shares (chosen by [`Scalar::FORMAT`], an
+//! associated constant a `const fn` can read) and turn into the numeric type at run time for
+//! free ([`Value::get`]).
+//!
+//! * [`Value<T>`]: a value of `T` (a threshold, a gate): its raw Q bits, or its IEEE bits.
+//! * [`Coef<T>`]: a multiplier `mant · 2^−shift` with more precision than `T` itself (a
+//!   16-bit format cannot hold 1/285 s to better than 2 %; its 15-bit coefficient mantissa
+//!   can), for floats the value itself. A time step is a `Coef` (seconds), and every per-step
+//!   coefficient is a per-second `Coef` times the step: one integer multiply.
+//! * [`CountCoef<T>`]: `n · k + b` for integer sensor counts `n` (the unit conversion).
+//!
+//! The `from_f64` constructors do their floating-point arithmetic where they are evaluated: at
+//! compile time in a `const`, on the host when called at run time.
+
+use super::{Format, Scalar};
+use core::marker::PhantomData;
+
+/// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
+pub(crate) const fn pow2(e: i32) -> f64 {
+    let mut x = 1.0f64;
+    let mut i = 0;
+    if e >= 0 {
+        while i < e {
+            x *= 2.0;
+            i += 1;
+        }
+    } else {
+        while i < -e {
+            x *= 0.5;
+            i += 1;
+        }
+    }
+    x
+}
+
+/// `x` rounded to the nearest integer, halves away from zero (as `f64::round`), in `const`
+/// and without `std`.
+pub(crate) const fn round(x: f64) -> f64 {
+    if !(x.abs() < 4.0e15) {
+        return x; // already an integer (or NaN / infinite)
+    }
+    let t = x as i64 as f64; // truncated toward zero
+    let d = x - t;
+    if d >= 0.5 {
+        t + 1.0
+    } else if d <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+/// A value of `T` fixed at set-up (usually at compile time), held as bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Value<T> {
+    raw: i64,
+    _t: PhantomData<fn() -> T>,
+}
+
+impl<T: Scalar> Value<T> {
+    /// Zero.
+    pub const ZERO: Self = Value {
+        raw: 0,
+        _t: PhantomData,
+    };
+
+    /// `x` in `T`, rounded to nearest; `None` when `x` is NaN, infinite or outside `T`'s range.
+    pub const fn from_f64(x: f64) -> Option<Self> {
+        if !x.is_finite() {
+            return None;
+        }
+        let raw = match T::FORMAT {
+            Format::F32 => {
+                let f = x as f32;
+                if !f.is_finite() {
+                    return None;
+                }
+                f.to_bits() as i64
+            }
+            Format::F64 => x.to_bits() as i64,
+            Format::Fixed { bits, frac } => {
+                let r = round(x * pow2(frac as i32));
+                let lim = pow2(bits as i32 - 1);
+                if r < -lim || r >= lim {
+                    return None;
+                }
+                r as i64
+            }
+        };
+        Some(Value {
+            raw,
+            _t: PhantomData,
+        })
+    }
+
+    /// The value as `T` (free: a reinterpretation of bits).
+    #[inline(always)]
+    pub fn get(self) -> T {
+        T::from_raw(self.raw)
+    }
+
+    /// The value from `T`.
+    #[inline(always)]
+    pub fn new(x: T) -> Self {
+        Value {
+            raw: x.to_raw(),
+            _t: PhantomData,
+        }
+    }
+}
+
+/// Width of a fixed-point coefficient mantissa: one bit less than the format (a native
+/// multiply on the small chips: 16-bit formats multiply 16 × 16 → 32).
+const fn mant_bits(bits: u32) -> u32 {
+    bits - 1
+}
+
+/// A multiply coefficient for `T`: for fixed point `mant · 2^−shift` with `|mant|` below
+/// `2^(BITS−1)`, normalized to use the full mantissa; for floats the value's bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Coef<T> {
+    pub(crate) mant: i64,
+    pub(crate) shift: u32,
+    _t: PhantomData<fn() -> T>,
+}
+
+impl<T: Scalar> Coef<T> {
+    /// Zero.
+    pub const ZERO: Self = Coef {
+        mant: 0,
+        shift: 0,
+        _t: PhantomData,
+    };
+
+    /// One.
+    pub const ONE: Self = match T::FORMAT {
+        Format::F32 => Self::raw(1.0f32.to_bits() as i64, 0),
+        Format::F64 => Self::raw(1.0f64.to_bits() as i64, 0),
+        Format::Fixed { bits, .. } => Self::raw(1i64 << (mant_bits(bits) - 1), mant_bits(bits) - 1),
+    };
+
+    const fn raw(mant: i64, shift: u32) -> Self {
+        Coef {
+            mant,
+            shift,
+            _t: PhantomData,
+        }
+    }
+
+    /// The coefficient of `k`, rounded to nearest; `None` when `k` is NaN, infinite, or too
+    /// large for the mantissa (≥ `2^(BITS−1)` for fixed point, beyond `T`'s range for floats).
+    pub const fn from_f64(k: f64) -> Option<Self> {
+        if !k.is_finite() {
+            return None;
+        }
+        match T::FORMAT {
+            Format::F32 => {
+                let f = k as f32;
+                if !f.is_finite() {
+                    return None;
+                }
+                Some(Self::raw(f.to_bits() as i64, 0))
+            }
+            Format::F64 => Some(Self::raw(k.to_bits() as i64, 0)),
+            Format::Fixed { bits, .. } => {
+                if k == 0.0 {
+                    return Some(Self::ZERO);
+                }
+                let limit = pow2(mant_bits(bits) as i32);
+                let mut shift = 0u32;
+                let mut scaled = k;
+                // Shift up while the mantissa stays below the limit (at most 62).
+                while shift < 62 && (scaled * 2.0).abs() < limit {
+                    scaled *= 2.0;
+                    shift += 1;
+                }
+                if round(scaled).abs() >= limit && shift > 0 {
+                    scaled *= 0.5; // rounding carried into the next bit
+                    shift -= 1;
+                }
+                if round(scaled).abs() >= limit {
+                    return None;
+                }
+                Some(Self::raw(round(scaled) as i64, shift))
+            }
+        }
+    }
+
+    /// The coefficient of the integer fraction `num / den` (both > 0), in integer arithmetic
+    /// only (also at run time): `None` when `den` is 0 or the value does not fit.
+    pub const fn from_ratio(num: u32, den: u32) -> Option<Self> {
+        if den == 0 {
+            return None;
+        }
+        if num == 0 {
+            return Some(Self::ZERO);
+        }
+        match T::FORMAT {
+            Format::F32 => Some(Self::raw((num as f32 / den as f32).to_bits() as i64, 0)),
+            Format::F64 => Some(Self::raw((num as f64 / den as f64).to_bits() as i64, 0)),
+            Format::Fixed { bits, .. } => {
+                let mb = mant_bits(bits);
+                // q = num · 2^shift / den, rounded, with shift chosen from the bit lengths so
+                // that q has mb bits: num · 2^shift < 2^(mb + len(den)) ≤ 2^63, exact in u64.
+                let (n, d) = (num as u64, den as u64);
+                let ln = 64 - n.leading_zeros() as i32;
+                let ld = 64 - d.leading_zeros() as i32;
+                let s = mb as i32 + ld - ln;
+                if s < 0 || s > 62 {
+                    return None;
+                }
+                let mut shift = s as u32;
+                let mut q = ((n << shift) + d / 2) / d;
+                while q >= (1u64 << mb) {
+                    if shift == 0 {
+                        return None;
+                    }
+                    shift -= 1;
+                    q = ((n << shift) + d / 2) / d;
+                }
+                Some(Self::raw(q as i64, shift))
+            }
+        }
+    }
+
+    /// The coefficient holding the value of `x` (a time step given in the Q format).
+    #[inline]
+    pub fn from_value(x: T) -> Self {
+        match T::FORMAT {
+            Format::F32 | Format::F64 => Self::raw(x.to_raw(), 0),
+            Format::Fixed { bits, frac } => Self::normalized(x.to_raw(), frac as i32, bits),
+        }
+    }
+
+    /// `self · n` for an integer count `n` (timer ticks times the tick period): for a
+    /// 16-bit format the count's top 15 bits, rounded, times the mantissa in 32 bits.
+    #[inline]
+    pub fn mul_count(self, n: u32) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw((self.f32() * n as f32).to_bits() as i64, 0),
+            Format::F64 => Self::raw((self.f64() * n as f64).to_bits() as i64, 0),
+            Format::Fixed { bits, .. } if bits <= 16 => {
+                let len = 32 - n.leading_zeros() as i32;
+                let (m, r) = if len <= 15 {
+                    (n as i32, 0)
+                } else {
+                    let r = len - 15;
+                    ((((n >> (r - 1)) + 1) >> 1) as i32, r) // ≤ 2^15
+                };
+                // |m| ≤ 2^15, |mant| < 2^15: the product fits i32.
+                Self::normalized_i32(m * self.mant as i32, self.shift as i32 - r)
+            }
+            // n < 2^32, |mant| < 2^31: the product fits i64.
+            Format::Fixed { bits, .. } => {
+                Self::normalized(n as i64 * self.mant, self.shift as i32, bits)
+            }
+        }
+    }
+
+    /// `m · 2^−shift` normalized to the mantissa width (`shift` may be negative on input;
+    /// a result below the smallest coefficient is zero, one too large saturates).
+    #[inline]
+    fn normalized(m: i64, shift: i32, bits: u32) -> Self {
+        if m == 0 {
+            return Self::ZERO;
+        }
+        let mb = mant_bits(bits) as i32;
+        let len = 64 - m.unsigned_abs().leading_zeros() as i32;
+        let r = len - mb; // > 0: drop r bits; < 0: gain −r bits
+        let (m, shift) = if r > 0 {
+            // Rounded to nearest (ties up); a carry into bit mb is renormalized below.
+            let m = (m + (1i64 << (r - 1))) >> r;
+            (m, shift - r)
+        } else {
+            (m << (-r), shift - r)
+        };
+        let (m, shift) = if m.unsigned_abs() >= (1u64 << mb) {
+            (m >> 1, shift - 1)
+        } else {
+            (m, shift)
+        };
+        if shift < 0 {
+            // Too large for the mantissa: saturate to the largest coefficient.
+            let max = (1i64 << mb) - 1;
+            return Self::raw(if m < 0 { -max } else { max }, 0);
+        }
+        if shift > 126 {
+            return Self::ZERO;
+        }
+        Self::raw(m, shift as u32)
+    }
+
+    /// The product of two coefficients (a per-second coefficient times a time step): for
+    /// fixed point one mantissa multiply (16 × 16 → 32 in 16-bit formats) and a shift.
+    #[inline]
+    pub fn mul(self, o: Self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw((self.f32() * o.f32()).to_bits() as i64, 0),
+            Format::F64 => Self::raw((self.f64() * o.f64()).to_bits() as i64, 0),
+            Format::Fixed { bits, .. } => {
+                let shift = self.shift as i32 + o.shift as i32;
+                if bits <= 16 {
+                    // |mant| < 2^15 each: the product fits i32 exactly.
+                    let p = (self.mant as i32) * (o.mant as i32);
+                    Self::normalized_i32(p, shift)
+                } else {
+                    Self::normalized(self.mant * o.mant, shift, bits)
+                }
+            }
+        }
+    }
+
+    /// [`Coef::normalized`] for a 16-bit format's product, in 32-bit arithmetic only.
+    #[inline]
+    fn normalized_i32(p: i32, shift: i32) -> Self {
+        if p == 0 {
+            return Self::ZERO;
+        }
+        // |p| < 2^30; keep 15 bits.
+        let len = 32 - p.unsigned_abs().leading_zeros() as i32;
+        let r = len - 15;
+        let (m, shift) = if r > 0 {
+            ((p + (1i32 << (r - 1))) >> r, shift - r)
+        } else {
+            (p << (-r), shift - r)
+        };
+        let (m, shift) = if m.unsigned_abs() >= (1u32 << 15) {
+            (m >> 1, shift - 1)
+        } else {
+            (m, shift)
+        };
+        if shift < 0 {
+            return Self::raw(if m < 0 { -32767 } else { 32767 }, 0);
+        }
+        if shift > 126 {
+            return Self::ZERO;
+        }
+        Self::raw(m as i64, shift as u32)
+    }
+
+    /// `1 − self` (the gyro's weight from the accelerometer's), for `0 ≤ self ≤ 1`.
+    #[inline]
+    pub fn one_minus(self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw((1.0 - self.f32()).to_bits() as i64, 0),
+            Format::F64 => Self::raw((1.0 - self.f64()).to_bits() as i64, 0),
+            Format::Fixed { bits, .. } if bits <= 16 => {
+                if self.shift > 30 {
+                    return Self::ONE; // self < 2^−16: 1 − self rounds to 1 in 15 bits
+                }
+                Self::normalized_i32((1i32 << self.shift) - self.mant as i32, self.shift as i32)
+            }
+            Format::Fixed { bits, .. } => {
+                if self.shift > 62 {
+                    return Self::ONE;
+                }
+                Self::normalized((1i64 << self.shift) - self.mant, self.shift as i32, bits)
+            }
+        }
+    }
+
+    /// Twice the coefficient (exact).
+    #[inline]
+    pub fn double(self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw((2.0 * self.f32()).to_bits() as i64, 0),
+            Format::F64 => Self::raw((2.0 * self.f64()).to_bits() as i64, 0),
+            Format::Fixed { bits, .. } => {
+                if self.shift > 0 {
+                    Self::raw(self.mant, self.shift - 1)
+                } else {
+                    Self::normalized(self.mant * 2, 0, bits)
+                }
+            }
+        }
+    }
+
+    /// `min(self, 1)` (a step fraction `T/τ` that cannot exceed a whole step).
+    #[inline]
+    pub fn min_one(self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw(self.f32().min(1.0).to_bits() as i64, 0),
+            Format::F64 => Self::raw(self.f64().min(1.0).to_bits() as i64, 0),
+            Format::Fixed { bits, .. } => {
+                let mb = mant_bits(bits);
+                // mant · 2^−shift ≥ 1  ⇔  mant ≥ 2^shift (mant < 2^mb).
+                if self.shift < mb && self.mant >= (1i64 << self.shift) {
+                    Self::ONE
+                } else {
+                    self
+                }
+            }
+        }
+    }
+
+    /// Whether the coefficient is > 0.
+    #[inline]
+    pub fn is_positive(self) -> bool {
+        match T::FORMAT {
+            Format::F32 => self.f32() > 0.0,
+            Format::F64 => self.f64() > 0.0,
+            Format::Fixed { .. } => self.mant > 0,
+        }
+    }
+
+    /// The coefficient rounded to an unsigned Q16.16 number of seconds (for time counters),
+    /// saturating; negative values give 0.
+    #[inline]
+    pub fn to_q16(self) -> u32 {
+        match T::FORMAT {
+            Format::F32 => sat_q16(self.f32() as f64),
+            Format::F64 => sat_q16(self.f64()),
+            Format::Fixed { .. } => {
+                if self.mant <= 0 {
+                    return 0;
+                }
+                let s = self.shift as i32 - 16;
+                let m = self.mant as u64;
+                let v = if s <= 0 {
+                    m.checked_shl((-s) as u32).unwrap_or(u64::MAX)
+                } else if s >= 64 {
+                    0
+                } else {
+                    (m + (1u64 << (s - 1))) >> s
+                };
+                v.min(u32::MAX as u64) as u32
+            }
+        }
+    }
+
+    /// The value as `f64` (host code and tests).
+    pub fn to_f64(self) -> f64 {
+        match T::FORMAT {
+            Format::F32 => self.f32() as f64,
+            Format::F64 => self.f64(),
+            Format::Fixed { .. } => self.mant as f64 * pow2(-(self.shift as i32)),
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn f32(self) -> f32 {
+        f32::from_bits(self.mant as u32)
+    }
+    #[inline(always)]
+    pub(crate) fn f64(self) -> f64 {
+        f64::from_bits(self.mant as u64)
+    }
+}
+
+fn sat_q16(x: f64) -> u32 {
+    // `as` saturates and maps NaN to 0.
+    (x * 65536.0 + 0.5) as u32
+}
+
+/// The coefficient pair of a count conversion, `n · k + b` for integer counts `n`: for fixed
+/// point the result's raw bits `(n · mant + bias) >> shift` with a 31-bit mantissa.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CountCoef<T> {
+    pub(crate) mant: i64,
+    pub(crate) bias: i64,
+    pub(crate) shift: u32,
+    _t: PhantomData<fn() -> T>,
+}
+
+impl<T: Scalar> CountCoef<T> {
+    /// The coefficients of `n · k + b` (`k`, `b` in `T`'s units); `None` when either is not
+    /// finite or does not fit.
+    pub const fn from_f64(k: f64, b: f64) -> Option<Self> {
+        if !k.is_finite() || !b.is_finite() {
+            return None;
+        }
+        match T::FORMAT {
+            Format::F32 => {
+                let (kf, bf) = (k as f32, b as f32);
+                if !kf.is_finite() || !bf.is_finite() {
+                    return None;
+                }
+                Some(CountCoef {
+                    mant: kf.to_bits() as i64,
+                    bias: bf.to_bits() as i64,
+                    shift: 0,
+                    _t: PhantomData,
+                })
+            }
+            Format::F64 => Some(CountCoef {
+                mant: k.to_bits() as i64,
+                bias: b.to_bits() as i64,
+                shift: 0,
+                _t: PhantomData,
+            }),
+            Format::Fixed { frac, .. } => {
+                let one = pow2(frac as i32);
+                let (k_bits, b_bits) = (k * one, b * one);
+                let limit = pow2(31);
+                let mut shift = 0u32;
+                let mut scaled = k_bits;
+                if scaled != 0.0 {
+                    while shift < 62 && (scaled * 2.0).abs() < limit {
+                        scaled *= 2.0;
+                        shift += 1;
+                    }
+                    if round(scaled).abs() >= limit && shift > 0 {
+                        scaled *= 0.5;
+                        shift -= 1;
+                    }
+                    if round(scaled).abs() >= limit {
+                        return None;
+                    }
+                }
+                let half = if shift > 0 {
+                    pow2(shift as i32 - 1)
+                } else {
+                    0.0
+                };
+                let bias = round(b_bits * pow2(shift as i32) + half);
+                if bias.abs() >= 9.0e18 {
+                    return None;
+                }
+                Some(CountCoef {
+                    mant: round(scaled) as i64,
+                    bias: bias as i64,
+                    shift,
+                    _t: PhantomData,
+                })
+            }
+        }
+    }
+
+    /// `n · k + b`, saturating.
+    #[inline]
+    pub fn apply(&self, n: i32) -> T {
+        match T::FORMAT {
+            Format::F32 => T::from_raw(
+                (n as f32 * f32::from_bits(self.mant as u32) + f32::from_bits(self.bias as u32))
+                    .to_bits() as i64,
+            ),
+            Format::F64 => T::from_raw(
+                (n as f64 * f64::from_bits(self.mant as u64) + f64::from_bits(self.bias as u64))
+                    .to_bits() as i64,
+            ),
+            Format::Fixed { bits, .. } => {
+                // |n| < 2^31 and |mant| < 2^31: the product fits i64; the bias is checked.
+                let acc = (n as i64 * self.mant).saturating_add(self.bias);
+                let v = acc >> self.shift.min(63);
+                let lim = 1i64 << (bits - 1);
+                T::from_raw(v.clamp(-lim, lim - 1))
+            }
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! [`Scalar`] for the signed Q formats of the `fixed` crate: `FixedI32<F>` (16 ≤ F ≤ 29)
+//! and `FixedI16<F>` (8 ≤ F ≤ 13), on the kernels of [`crate::qmath`].
+
+use super::{sealed, Coef, Format, Scalar};
+use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, U13, U16, U29, U8};
+use fixed::{FixedI16, FixedI32};
+
+/// Implements [`Scalar`] for a signed fixed-point type of the `fixed` crate.
+///
+/// `$bits` is the backing integer, `$wide` the integer twice as wide (products and the
+/// accumulator, which holds `BITS` guard bits).
+macro_rules! fixed_scalar {
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty,
+     $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
+        impl<F: $leq> sealed::Sealed for $fix<F> {}
+        impl<F> Scalar for $fix<F>
+        where
+            F: $leq + IsLessOrEqual<$hi, Output = True> + Send + Sync,
+            $lo: IsLessOrEqual<F, Output = True>,
+        {
+            const ZERO: Self = Self::ZERO;
+            const ONE: Self = Self::from_bits(1 << F::U32);
+            const FORMAT: Format = Format::Fixed {
+                bits: <$bits>::BITS,
+                frac: F::U32,
+            };
+            type Acc = $wide;
+            const ACC_ZERO: Self::Acc = 0;
+            const ACC_ONE: Self::Acc = (1 as $wide) << (F::U32 + <$bits>::BITS);
+
+            #[inline(always)]
+            fn from_raw(raw: i64) -> Self {
+                Self::from_bits(raw as $bits)
+            }
+            #[inline(always)]
+            fn to_raw(self) -> i64 {
+                self.to_bits() as i64
+            }
+            fn from_f64(x: f64) -> Self {
+                // NaN gives 0; `as` saturates (no panic path, unlike a checked conversion).
+                if x.is_nan() {
+                    return Self::ZERO;
+                }
+                let r = libm::round(x * super::pow2(F::I32));
+                Self::from_bits(r as $bits)
+            }
+            fn to_f64(self) -> f64 {
+                self.to_num::<f64>()
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                true
+            }
+            #[inline]
+            fn add_s(self, rhs: Self) -> Self {
+                self.saturating_add(rhs)
+            }
+            #[inline]
+            fn sub_s(self, rhs: Self) -> Self {
+                self.saturating_sub(rhs)
+            }
+            #[inline]
+            fn mul_s(self, rhs: Self) -> Self {
+                let p = self.to_bits() as $wide * rhs.to_bits() as $wide;
+                let r = (p + (1 << (F::U32 - 1))) >> F::U32;
+                Self::from_bits(sat::<$bits, $wide>(r))
+            }
+            #[inline]
+            fn neg_s(self) -> Self {
+                self.saturating_neg()
+            }
+            #[inline]
+            fn abs_s(self) -> Self {
+                self.saturating_abs()
+            }
+            #[inline]
+            fn half(self) -> Self {
+                Self::from_bits(self.to_bits() >> 1)
+            }
+            #[inline]
+            fn atan2(y: Self, x: Self) -> Self {
+                Self::from_bits($atan2(y.to_bits(), x.to_bits(), F::U32))
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                let (s, c) = $sincos(self.to_bits(), F::U32);
+                (Self::from_bits(s), Self::from_bits(c))
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                Self::from_bits($sqrt(self.to_bits(), F::U32))
+            }
+            fn normalize3(v: [Self; 3]) -> Option<([Self; 3], Self)> {
+                let b = v.map(|x| x.to_bits());
+                let m = b[0].unsigned_abs() | b[1].unsigned_abs() | b[2].unsigned_abs();
+                if m == 0 {
+                    return None;
+                }
+                // Shift so the largest component lies in [0.5, 1): exact when
+                // shifting left; a right shift drops bits far below the largest one.
+                let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
+                let s = b.map(|x| shl_signed::<$wide>(x as $wide, shift));
+                let sum = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) >> F::U32; // < 3.0
+                let r = $rsqrt(sum as $bits, F::U32) as $wide; // in (0.57, 2]
+                let unit = s.map(|x| sat::<$bits, $wide>((x * r + (1 << (F::U32 - 1))) >> F::U32));
+                // |v| = sum · rsqrt(sum), scaled back: no second root.
+                let norm = (sum * r + (1 << (F::U32 - 1))) >> F::U32;
+                let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
+                Some((unit.map(Self::from_bits), Self::from_bits(norm)))
+            }
+            fn normalize2(a: Self, b: Self) -> Option<(Self, Self)> {
+                let (a, b) = (a.to_bits(), b.to_bits());
+                let m = a.unsigned_abs() | b.unsigned_abs();
+                if m == 0 {
+                    return None;
+                }
+                let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
+                let (a, b) = (
+                    shl_signed::<$wide>(a as $wide, shift),
+                    shl_signed::<$wide>(b as $wide, shift),
+                );
+                let sum = (a * a + b * b) >> F::U32; // < 2.0
+                let r = $rsqrt(sum as $bits, F::U32) as $wide;
+                let half = 1 << (F::U32 - 1);
+                Some((
+                    Self::from_bits(sat::<$bits, $wide>((a * r + half) >> F::U32)),
+                    Self::from_bits(sat::<$bits, $wide>((b * r + half) >> F::U32)),
+                ))
+            }
+            #[inline]
+            fn mul_coef(self, c: Coef<Self>) -> Self {
+                // |mant| < 2^(BITS−1): the product is exact in the wide type, and adding
+                // half an output LSB cannot overflow it.
+                let p = self.to_bits() as $wide * c.mant as $wide;
+                if c.shift >= <$wide>::BITS - 1 {
+                    return Self::ZERO; // |p| < 2^(2·BITS−2) ≤ 2^(shift−1): rounds to 0
+                }
+                let half = if c.shift > 0 { (1 as $wide) << (c.shift - 1) } else { 0 };
+                Self::from_bits(sat::<$bits, $wide>((p + half) >> c.shift))
+            }
+            #[inline]
+            fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
+                // x·mant is in units of 2^−shift raw bits, the accumulator in 2^−BITS raw
+                // bits: shift right by shift − BITS (floor), or left with saturation.
+                let p = x.to_bits() as $wide * c.mant as $wide;
+                let g = <$bits>::BITS;
+                let term = if c.shift >= g {
+                    p >> (c.shift - g).min(<$wide>::BITS - 1)
+                } else {
+                    let k = g - c.shift;
+                    let lim = <$wide>::MAX >> k;
+                    if p > lim {
+                        <$wide>::MAX
+                    } else if p < -lim {
+                        <$wide>::MIN
+                    } else {
+                        p << k
+                    }
+                };
+                a.saturating_add(term)
+            }
+            #[inline(always)]
+            fn to_acc(self) -> Self::Acc {
+                (self.to_bits() as $wide) << <$bits>::BITS
+            }
+            #[inline]
+            fn from_acc(a: Self::Acc) -> Self {
+                // The high half, rounded: always within the backing type.
+                let r = a.saturating_add(1 << (<$bits>::BITS - 1)) >> <$bits>::BITS;
+                Self::from_bits(sat::<$bits, $wide>(r))
+            }
+        }
+    };
+}
+
+/// The shift that brings a magnitude with `lz` leading zeros (in a `bits`-wide
+/// integer) to just below 1.0 in a format with `frac` fractional bits.
+#[inline]
+fn scale_shift(lz: i32, bits: u32, frac: u32) -> i32 {
+    // The top set bit is at position bits-1-lz; we want it at frac-1.
+    frac as i32 - (bits as i32 - lz)
+}
+
+/// Arithmetic shift left for `shift >= 0`, right (rounded to nearest) otherwise,
+/// within a wide integer (the caller keeps the left shift from overflowing).
+#[inline]
+fn shl_signed<W>(x: W, shift: i32) -> W
+where
+    W: core::ops::Shl<u32, Output = W>
+        + core::ops::Shr<u32, Output = W>
+        + core::ops::Add<Output = W>
+        + From<i8>,
+{
+    if shift >= 0 {
+        x << shift as u32
+    } else {
+        let k = (-shift) as u32;
+        // |x| < 2^(BITS−1) of the narrow type, so adding half cannot overflow.
+        (x + (W::from(1) << (k - 1))) >> k
+    }
+}
+
+/// Saturates a wide integer into the narrow backing type.
+#[inline]
+fn sat<N, W>(x: W) -> N
+where
+    N: TryFrom<W> + Bounded,
+    W: PartialOrd + Default + Copy,
+{
+    match N::try_from(x) {
+        Ok(v) => v,
+        Err(_) => {
+            if x < W::default() {
+                N::MIN_VALUE
+            } else {
+                N::MAX_VALUE
+            }
+        }
+    }
+}
+
+/// Integer bounds for saturation.
+trait Bounded {
+    const MIN_VALUE: Self;
+    const MAX_VALUE: Self;
+}
+impl Bounded for i16 {
+    const MIN_VALUE: Self = i16::MIN;
+    const MAX_VALUE: Self = i16::MAX;
+}
+impl Bounded for i32 {
+    const MIN_VALUE: Self = i32::MIN;
+    const MAX_VALUE: Self = i32::MAX;
+}
+
+fixed_scalar!(
+    FixedI32,
+    LeEqU32,
+    U16,
+    U29,
+    i32,
+    i64,
+    crate::qmath::atan2_i32,
+    crate::qmath::sin_cos_i32,
+    crate::qmath::sqrt_i32,
+    crate::qmath::rsqrt_i32
+);
+fixed_scalar!(
+    FixedI16,
+    LeEqU16,
+    U8,
+    U13,
+    i16,
+    i32,
+    crate::qmath::atan2_i16,
+    crate::qmath::sin_cos_i16,
+    crate::qmath::sqrt_i16,
+    crate::qmath::rsqrt_i16
+);

@@ -1,0 +1,74 @@
+//! The accelerometer low-pass in a frame turned with the gyro: gravity stays put there while
+//! linear accelerations average out.
+
+use super::AccelFilter;
+use crate::error::ConfigError;
+use crate::estimator::{turn, StepCoefs, Turn};
+use crate::scalar::{Coef, Scalar};
+
+/// Low-passes the accelerometer with a time constant, in a frame turned with the gyro, and
+/// votes for the filtered direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AccelLowPass<T: Scalar> {
+    /// `1/τ`, per second, and the step fraction `min(T/τ, 1)`.
+    rate: Coef<T>,
+    k: Coef<T>,
+    state: [T::Acc; 3],
+}
+
+impl<T: Scalar> AccelLowPass<T> {
+    /// A low-pass of time constant `tau_s`, s (finite, > 0).
+    pub const fn new(tau_s: f64) -> Result<Self, ConfigError> {
+        if !(tau_s.is_finite() && tau_s > 0.0) {
+            return Err(ConfigError::TimeConstant);
+        }
+        match Coef::from_f64(1.0 / tau_s) {
+            Some(rate) => Ok(AccelLowPass {
+                rate,
+                k: Coef::ZERO,
+                state: [T::ACC_ZERO, T::ACC_ZERO, T::ACC_ONE],
+            }),
+            None => Err(ConfigError::NotRepresentable),
+        }
+    }
+}
+
+impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
+    fn turns(&self) -> bool {
+        true
+    }
+    fn retime(&mut self, k: &StepCoefs<T>) {
+        self.k = self.rate.mul(k.dt).min_one();
+    }
+    fn reset(&mut self, accel: [T; 3]) {
+        self.state = accel.map(T::to_acc);
+    }
+    fn vote(
+        &mut self,
+        accel: [T; 3],
+        _unit: Option<[T; 3]>,
+        usable: bool,
+        w: Option<&Turn<T>>,
+        k: &StepCoefs<T>,
+    ) -> Option<[T; 3]> {
+        let mut lpf = self.state;
+        if let Some(w) = w {
+            lpf = turn(lpf, lpf.map(T::from_acc), w, k.two_dt, k.dt);
+        }
+        let vote = if usable {
+            let [n0, n1, n2] = lpf.map(T::from_acc);
+            let [a0, a1, a2] = accel;
+            let [l0, l1, l2] = lpf;
+            lpf = [
+                T::acc_mul_coef(l0, a0.sub_s(n0), self.k),
+                T::acc_mul_coef(l1, a1.sub_s(n1), self.k),
+                T::acc_mul_coef(l2, a2.sub_s(n2), self.k),
+            ];
+            T::normalize3(lpf.map(T::from_acc)).map(|(u, _)| u)
+        } else {
+            None
+        };
+        self.state = lpf;
+        vote
+    }
+}
