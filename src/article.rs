@@ -3,7 +3,7 @@
 //! weighted average with the accelerometer and the normalization.
 
 use crate::error::ConfigError;
-use crate::estimator::{blend, with_sign, Mode, StepCoefs, Turn};
+use crate::estimator::{with_sign, Mode, StepCoefs, Turn, UnitAcc};
 use crate::scalar::{Coef, Scalar, Value};
 
 /// How `RxGyro` and `RyGyro` are computed from the integrated angles.
@@ -60,11 +60,19 @@ impl Default for AxisMap {
 }
 
 /// The article's method, with its settings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Article<T> {
+///
+/// `Rest` is held with guard bits and the weighted average is formed there,
+/// `Rest(n) = Rgyro + wa·(Racc − Rgyro)` renormalized (equal to the article's
+/// `(Racc + Rgyro·wGyro)/(1 + wGyro)` normalized), so that in fixed point a correction
+/// smaller than an LSB still moves the estimate. When the integrated angles do not change
+/// in a step (a zero rate), `Rgyro` is `Rest(n−1)` itself rather than its round trip
+/// through atan2 and sin/cos.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Article<T: Scalar> {
     form: Form,
     rz_threshold: Value<T>,
     axis_map: AxisMap,
+    unit: UnitAcc<T>,
 }
 
 impl<T: Scalar> Article<T> {
@@ -78,6 +86,7 @@ impl<T: Scalar> Article<T> {
                 None => Value::ZERO,
             },
             axis_map: AxisMap::RIGHT_HANDED,
+            unit: UnitAcc::new(),
         }
     }
 
@@ -96,6 +105,7 @@ impl<T: Scalar> Article<T> {
                 form,
                 rz_threshold,
                 axis_map,
+                unit: UnitAcc::new(),
             }),
             None => Err(ConfigError::NotRepresentable),
         }
@@ -174,7 +184,9 @@ impl<T: Scalar> Mode<T> for Article<T> {
         false
     }
     #[inline]
-    fn reset(&mut self, _: [T; 3]) {}
+    fn reset(&mut self, rest: [T; 3]) {
+        self.unit.set(rest);
+    }
     fn step(
         &mut self,
         rest: &mut [T; 3],
@@ -184,21 +196,34 @@ impl<T: Scalar> Mode<T> for Article<T> {
         k: &StepCoefs<T>,
     ) -> bool {
         let prev = *rest;
-        match rates.map(|w| self.rgyro(prev, self.map_rates(w), k.dt)) {
-            Some(Some(rgyro)) => {
-                blend(rest, vote, rgyro, k);
-                false
+        // Rgyro, and the accumulator it starts from: Rest(n−1) with its guard bits when
+        // Rgyro = Rest(n−1) (rejected gyro, fallback, or no change of angle).
+        let (rgyro, fallback) = match rates {
+            None => (None, false),
+            Some(w) => {
+                let [rate_axz, rate_ayz] = self.map_rates(w);
+                let unchanged = rate_axz.mul_coef(k.dt) == T::ZERO
+                    && rate_ayz.mul_coef(k.dt) == T::ZERO
+                    && prev[2].abs_s() >= self.rz_threshold.get();
+                if unchanged {
+                    (None, false)
+                } else {
+                    match self.rgyro(prev, [rate_axz, rate_ayz], k.dt) {
+                        Some(r) => (Some(r), false),
+                        None => (None, true), // the fallback: Rgyro = Rest(n−1)
+                    }
+                }
             }
-            // The fallback: Rgyro = Rest(n−1).
-            Some(None) => {
-                blend(rest, vote, prev, k);
-                true
-            }
-            // The gyro reading was rejected: Rgyro = Rest(n−1), not a fallback.
-            None => {
-                blend(rest, vote, prev, k);
-                false
-            }
-        }
+        };
+        let (base, acc) = match rgyro {
+            Some(r) => (r, r.map(T::to_acc)),
+            None => (prev, self.unit.acc),
+        };
+        let acc = match vote {
+            Some(a) => UnitAcc::correct(acc, a, base, k.w_acc),
+            None => acc,
+        };
+        *rest = self.unit.settle(acc, base);
+        fallback
     }
 }

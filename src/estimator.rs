@@ -29,7 +29,7 @@
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::scalar::{Coef, Scalar};
+use crate::scalar::{Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration};
 use crate::time::TimeStep;
 
@@ -140,6 +140,7 @@ pub trait Mode<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
 
 /// What one update produced.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Output<T> {
     /// `Rest(n)`: the estimated direction of "up" in the sensor frame, a unit
     /// vector (what a resting accelerometer reads, normalized). Equal to the
@@ -159,7 +160,17 @@ pub struct Output<T> {
     pub gyro_rejected: bool,
     /// The state holds an estimate (a valid accelerometer sample has been seen).
     pub initialized: bool,
+    /// The accelerometer's vote had disagreed with `Rest` by more than
+    /// [`RECOVERY_ANGLE_DEG`] for [`RECOVERY_S`]: `Rest` was set to the vote (a state the
+    /// weighted average cannot leave, such as the antipode, cannot last).
+    pub recovered: bool,
 }
+
+/// The disagreement between the accelerometer's vote and `Rest` beyond which the recovery
+/// clock runs, degrees (a sustained horizontal acceleration of `tan 60° ≈ 1.7 g`).
+pub const RECOVERY_ANGLE_DEG: u32 = 60;
+/// How long the vote must disagree before `Rest` is set to it, s.
+pub const RECOVERY_S: u32 = 1;
 
 /// The estimator: a mode `M` and its stages (`B` gyro bias, `I` integration rule, `G`
 /// acceleration gate, `L` accelerometer low-pass; `()` for a stage that is off), the weight,
@@ -175,6 +186,8 @@ pub struct Estimator<T: Scalar, M, B = (), I = (), G = (), L = ()> {
     k: StepCoefs<T>,
     rest: [T; 3],
     initialized: bool,
+    /// How long the vote has disagreed with `Rest`, Q16.16 s.
+    disagree_q16: u32,
 }
 
 impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
@@ -201,6 +214,7 @@ impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
             },
             rest: [T::ZERO, T::ZERO, T::ONE],
             initialized: false,
+            disagree_q16: 0,
         })
     }
 }
@@ -219,6 +233,7 @@ impl<T: Scalar, M: Copy, B: Copy, I: Copy, G: Copy, L: Copy> Estimator<T, M, B, 
             k: self.k,
             rest: self.rest,
             initialized: self.initialized,
+            disagree_q16: self.disagree_q16,
         }
     }
     /// The same estimator with the integration rule `rule` ([`Trapezoid`](crate::Trapezoid)).
@@ -233,6 +248,7 @@ impl<T: Scalar, M: Copy, B: Copy, I: Copy, G: Copy, L: Copy> Estimator<T, M, B, 
             k: self.k,
             rest: self.rest,
             initialized: self.initialized,
+            disagree_q16: self.disagree_q16,
         }
     }
     /// The same estimator with the acceleration gate `gate` ([`AccelGate`](crate::AccelGate)).
@@ -247,6 +263,7 @@ impl<T: Scalar, M: Copy, B: Copy, I: Copy, G: Copy, L: Copy> Estimator<T, M, B, 
             k: self.k,
             rest: self.rest,
             initialized: self.initialized,
+            disagree_q16: self.disagree_q16,
         }
     }
     /// The same estimator with the accelerometer low-pass `lowpass`
@@ -262,6 +279,7 @@ impl<T: Scalar, M: Copy, B: Copy, I: Copy, G: Copy, L: Copy> Estimator<T, M, B, 
             k: self.k,
             rest: self.rest,
             initialized: self.initialized,
+            disagree_q16: self.disagree_q16,
         }
     }
 }
@@ -329,6 +347,7 @@ where
             accel_gated: false,
             gyro_rejected: !gyro_ok,
             initialized: self.initialized,
+            recovered: false,
         };
         self.retime(dt);
         let gyro = if gyro_ok {
@@ -367,7 +386,23 @@ where
         };
         let vote = self
             .lowpass
-            .vote(accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
+            .vote(self.rest, accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
+        if let Some(v) = vote {
+            // cos 60° = 1/2.
+            if dot(v, self.rest) < T::ONE.half() {
+                self.disagree_q16 = self.disagree_q16.saturating_add(self.k.dt_q16);
+                if self.disagree_q16 >= RECOVERY_S << 16 {
+                    self.disagree_q16 = 0;
+                    self.rest = v;
+                    self.mode.reset(v);
+                    out.recovered = true;
+                    out.rest = v;
+                    return out;
+                }
+            } else {
+                self.disagree_q16 = 0;
+            }
+        }
         out.fallback = self
             .mode
             .step(&mut self.rest, rates, turn.as_ref(), vote, &self.k);
@@ -398,6 +433,7 @@ where
     pub fn reset(&mut self) {
         self.rest = [T::ZERO, T::ZERO, T::ONE];
         self.initialized = false;
+        self.disagree_q16 = 0;
         self.mode.reset(self.rest);
         self.bias.reset();
         self.integration.reset([T::ZERO; 3]);
@@ -503,6 +539,103 @@ pub(crate) fn blend<T: Scalar>(
     };
     if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
         *rest = unit;
+    }
+}
+
+/// `Rest` held with guard bits (the accumulator), and brought back to unit length after
+/// each correction: shared by the modes, so that a correction smaller than an LSB still
+/// moves the estimate (no dead band at rest in fixed point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct UnitAcc<T: Scalar> {
+    /// `Rest` with guard bits; `Rest` is this rounded.
+    pub(crate) acc: [T::Acc; 3],
+    /// `| |R|² − 1 |` below which two Newton steps leave the length within an LSB
+    /// (`2^-(F/4 + 2)`, fixed point only; floats always normalize exactly).
+    newton_limit: Option<Value<T>>,
+}
+
+/// Most Newton steps in one update: from `| |R|² − 1 | ≤ 1/2` the error is below
+/// `2^−20` after four.
+const MAX_NEWTON_STEPS: u32 = 5;
+
+/// `−1/2` as a coefficient (the Newton step).
+const fn minus_half<T: Scalar>() -> Coef<T> {
+    match Coef::from_f64(-0.5) {
+        Some(c) => c,
+        None => Coef::ZERO, // unreachable: −0.5 fits every coefficient
+    }
+}
+
+impl<T: Scalar> UnitAcc<T> {
+    pub(crate) const fn new() -> Self {
+        let newton_limit = match T::FORMAT {
+            Format::Fixed { frac, .. } => {
+                Value::from_f64(crate::scalar::pow2(-((frac / 4 + 2) as i32)))
+            }
+            Format::F32 | Format::F64 => None,
+        };
+        UnitAcc {
+            acc: [T::ACC_ZERO, T::ACC_ZERO, T::ACC_ONE],
+            newton_limit,
+        }
+    }
+
+    /// Sets the accumulator to a unit vector.
+    #[inline]
+    pub(crate) fn set(&mut self, unit: [T; 3]) {
+        self.acc = unit.map(T::to_acc);
+    }
+
+    /// `acc + w·(a − r)` per component, in the accumulator's precision.
+    #[inline]
+    pub(crate) fn correct(acc: [T::Acc; 3], a: [T; 3], r: [T; 3], w: Coef<T>) -> [T::Acc; 3] {
+        let ([a0, a1, a2], [r0, r1, r2], [c0, c1, c2]) = (a, r, acc);
+        [
+            T::acc_mul_coef(c0, a0.sub_s(r0), w),
+            T::acc_mul_coef(c1, a1.sub_s(r1), w),
+            T::acc_mul_coef(c2, a2.sub_s(r2), w),
+        ]
+    }
+
+    /// Takes `acc` as the new accumulator and brings it back to unit length: Newton steps
+    /// on the accumulator, `R ← R − R·(|R|² − 1)/2` (each squares the relative error, and
+    /// the guard bits are kept) while `| |R|² − 1 | ≤ 1/2`; beyond that (a huge turn), and
+    /// always for floats, an exact normalization. Returns `Rest`, unchanged from `prev`
+    /// when `acc` is zero or not finite.
+    #[inline]
+    pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
+        let mut now = acc.map(T::from_acc);
+        let mut len_err = dot(now, now).sub_s(T::ONE);
+        match self.newton_limit {
+            Some(limit) if len_err.abs_s() <= T::ONE.half() => {
+                let half = minus_half::<T>();
+                let mut steps = 0;
+                while steps < 2 || (len_err.abs_s() > limit.get() && steps < MAX_NEWTON_STEPS) {
+                    let [c0, c1, c2] = acc;
+                    let [n0, n1, n2] = now;
+                    acc = [
+                        T::acc_mul_coef(c0, n0.mul_s(len_err), half),
+                        T::acc_mul_coef(c1, n1.mul_s(len_err), half),
+                        T::acc_mul_coef(c2, n2.mul_s(len_err), half),
+                    ];
+                    now = acc.map(T::from_acc);
+                    len_err = dot(now, now).sub_s(T::ONE);
+                    steps += 1;
+                }
+                self.acc = acc;
+                now
+            }
+            _ => match T::normalize3(now) {
+                Some((unit, _)) => {
+                    self.set(unit);
+                    unit
+                }
+                None => {
+                    self.set(prev);
+                    prev
+                }
+            },
+        }
     }
 }
 

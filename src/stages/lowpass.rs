@@ -33,6 +33,24 @@ impl<T: Scalar> AccelLowPass<T> {
     }
 }
 
+/// The largest component a filtered accelerometer vector keeps, g (a sustained 4 g is not
+/// gravity plus a slow acceleration).
+const LIMIT_G: i32 = 4;
+
+/// Every component finite and within ±[`LIMIT_G`].
+#[inline]
+fn within_limit<T: Scalar>(v: [T; 3]) -> bool {
+    let mut lim = T::ONE;
+    let mut i = 1;
+    while i < LIMIT_G {
+        lim = lim.add_s(T::ONE);
+        i += 1;
+    }
+    let [x, y, z] = v;
+    // `<=` is false for NaN.
+    x.abs_s() <= lim && y.abs_s() <= lim && z.abs_s() <= lim
+}
+
 impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     fn turns(&self) -> bool {
         true
@@ -45,8 +63,9 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     }
     fn vote(
         &mut self,
+        rest: [T; 3],
         accel: [T; 3],
-        _unit: Option<[T; 3]>,
+        unit: Option<[T; 3]>,
         usable: bool,
         w: Option<&Turn<T>>,
         k: &StepCoefs<T>,
@@ -54,6 +73,16 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         let mut lpf = self.state;
         if let Some(w) = w {
             lpf = turn(lpf, lpf.map(T::from_acc), w, k.two_dt, k.dt);
+        }
+        // The second-order turn lengthens the vector by about |ω·T|⁴/8 per step, and a
+        // float can overflow: a filtered vector beyond LIMIT g (or not finite) has lost its
+        // meaning, and restarts from the sample (or from Rest when there is none).
+        if !within_limit(lpf.map(T::from_acc)) {
+            lpf = match unit {
+                Some(_) if within_limit(accel) => accel,
+                _ => rest,
+            }
+            .map(T::to_acc);
         }
         let vote = if usable {
             let [n0, n1, n2] = lpf.map(T::from_acc);

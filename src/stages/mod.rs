@@ -59,9 +59,10 @@ pub trait AccelFilter<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     fn reset(&mut self, accel: [T; 3]);
     /// The vote of this step: `accel` (g) and its unit vector (`None`: rejected); `usable`
     /// is `false` when the sample is rejected or gated; `turn` is the step's turn when the
-    /// gyro reading was valid.
+    /// gyro reading was valid; `rest` is `Rest(n−1)` (a filter that diverged restarts there).
     fn vote(
         &mut self,
+        rest: [T; 3],
         accel: [T; 3],
         unit: Option<[T; 3]>,
         usable: bool,
@@ -112,6 +113,7 @@ impl<T: Scalar> AccelFilter<T> for () {
     #[inline(always)]
     fn vote(
         &mut self,
+        _: [T; 3],
         _: [T; 3],
         unit: Option<[T; 3]>,
         usable: bool,
@@ -194,6 +196,7 @@ impl<T: Scalar, S: AccelFilter<T>> AccelFilter<T> for Option<S> {
     }
     fn vote(
         &mut self,
+        rest: [T; 3],
         accel: [T; 3],
         unit: Option<[T; 3]>,
         usable: bool,
@@ -201,7 +204,7 @@ impl<T: Scalar, S: AccelFilter<T>> AccelFilter<T> for Option<S> {
         k: &StepCoefs<T>,
     ) -> Option<[T; 3]> {
         match self {
-            Some(s) => s.vote(accel, unit, usable, turn, k),
+            Some(s) => s.vote(rest, accel, unit, usable, turn, k),
             None => unit.filter(|_| usable),
         }
     }

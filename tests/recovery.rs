@@ -1,0 +1,238 @@
+//! Recovery from bad states: the estimator never gets stuck, whatever came before.
+//!
+//! Each test drives the estimator into a state an adversarial input sequence reaches (an
+//! overflowed low-pass, the antipode, a saturated burst), then feeds clean still data and
+//! asserts the estimate comes back within 1°.
+
+use fixed::types::{I16F16, I4F12, I5F11, I6F10};
+use inclino::{Config, ModeConfig, Scalar, TimeStep, Weight};
+
+fn angle_deg<T: Scalar>(v: [T; 3], w: [f64; 3]) -> f64 {
+    let v = v.map(|c| c.to_f64());
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let d = (v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / n;
+    d.clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+fn q<T: Scalar>(v: [f64; 3]) -> [T; 3] {
+    v.map(T::from_f64)
+}
+
+/// Steps of clean still input `up` (gyro zero) until the estimate is within 1° of it.
+fn steps_to_recover<T: Scalar>(
+    est: &mut inclino::DynEstimator<T>,
+    up: [f64; 3],
+    dt: TimeStep<T>,
+    max: usize,
+) -> Option<usize> {
+    for i in 0..max {
+        let out = est.update(q(up), [T::ZERO; 3], dt);
+        if angle_deg(out.rest, up) < 1.0 {
+            return Some(i);
+        }
+    }
+    None
+}
+
+/// A huge gyro sample, or accelerometer samples at the float maximum, used to overflow
+/// the low-passed accelerometer of a float build and lose the accelerometer for good.
+#[test]
+fn float_low_pass_recovers_from_overflow() {
+    let up = [0.5, 0.0, 0.866_025_403_784_438_6];
+    let dt = TimeStep::<f32>::from_seconds(0.01).unwrap();
+    // A gyro sample of 1e20 rad/s.
+    let mut est = Config::ROTATION.build::<f32>().unwrap();
+    est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
+    est.update([0.0, 0.0, 1.0], [1e20, 0.0, 0.0], dt);
+    let n = steps_to_recover(&mut est, up, dt, 100_000);
+    assert!(n.is_some_and(|n| n < 1_000), "after a 1e20 rad/s sample: {n:?} steps");
+    // Two accelerometer samples at ±f32::MAX.
+    let mut est = Config::ROTATION.build::<f32>().unwrap();
+    est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
+    est.update([f32::MAX, 0.0, 0.0], [0.0; 3], dt);
+    est.update([-f32::MAX, 0.0, 0.0], [0.0; 3], dt);
+    let n = steps_to_recover(&mut est, up, dt, 100_000);
+    assert!(n.is_some_and(|n| n < 1_000), "after ±MAX samples: {n:?} steps");
+}
+
+/// A sustained spin at 35 rad/s, 50 Hz, with the gate on so the low-pass only turns: its
+/// second-order turn grows it by about 3 % a step. It must come back afterwards.
+#[test]
+fn float_low_pass_recovers_after_a_long_fast_spin() {
+    let cfg = Config {
+        accel_gate_g: Some(0.1),
+        ..Config::ROTATION
+    };
+    let dt = TimeStep::<f32>::from_hz(50).unwrap();
+    let mut est = cfg.build::<f32>().unwrap();
+    est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
+    for _ in 0..3_000 {
+        // A centripetal 2 g on top of gravity: gated out.
+        est.update([2.0, 0.0, 1.0], [0.0, 0.0, 35.0], dt);
+    }
+    let up = [0.0, 0.0, 1.0];
+    let n = steps_to_recover(&mut est, up, dt, 10_000);
+    // τ = 1 s at 50 Hz; the low-pass 1.5 s: 3 τ + 1 s = 250 steps.
+    assert!(n.is_some_and(|n| n <= 250), "{n:?} steps");
+}
+
+/// With the accelerometer rejected (free fall), the rotation mode turns by the measured
+/// angle, whatever the weight.
+#[test]
+fn rotation_turns_by_the_full_angle_without_accelerometer() {
+    for w in [1.0, 10.0, 100.0] {
+        let cfg = Config {
+            mode: ModeConfig::Rotation,
+            weight: Weight::WGyro(w),
+            ..Config::ARTICLE
+        };
+        let mut est = cfg.build::<f64>().unwrap();
+        let dt = TimeStep::<f64>::from_seconds(0.001).unwrap();
+        est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
+        // 1 rad about x in 1000 steps, accelerometer zero (rejected).
+        for _ in 0..1000 {
+            est.update([0.0; 3], [1.0, 0.0, 0.0], dt);
+        }
+        let r = est.rest();
+        // dR/dt = −ω × R: R turns from +z toward +y.
+        let turned = r[1].atan2(r[2]);
+        assert!((turned - 1.0).abs() < 1e-4, "w = {w}: turned {turned} rad of 1");
+    }
+}
+
+/// One bad first sample (upside down), then a noisy device at rest upright: the antipode
+/// must not be an equilibrium in any fixed-point format.
+#[test]
+fn rotation_leaves_the_antipode() {
+    fn run<T: Scalar>() -> Option<usize> {
+        let mut est = Config::ROTATION.build::<T>().ok()?;
+        let dt = TimeStep::<T>::from_hz(100).ok()?;
+        est.update(q([0.0, 0.0, -1.0]), [T::ZERO; 3], dt);
+        // A small deterministic noise on the accelerometer, zero gyro.
+        let mut s = 1u32;
+        for i in 0..100_000 {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let n = (s >> 8) as f64 / (1u32 << 24) as f64 - 0.5;
+            let out = est.update(q([0.004 * n, -0.004 * n, 1.0]), [T::ZERO; 3], dt);
+            if angle_deg(out.rest, [0.0, 0.0, 1.0]) < 1.0 {
+                return Some(i);
+            }
+        }
+        None
+    }
+    // τ = 1 s, low-pass 1.5 s, bias start-up 1 s: well within 3 τ + 1 s = 400 steps
+    // for the low-pass to follow and the estimate to turn over.
+    for (name, n) in [
+        ("f32", run::<f32>()),
+        ("I16F16", run::<I16F16>()),
+        ("I6F10", run::<I6F10>()),
+        ("I5F11", run::<I5F11>()),
+        ("I4F12", run::<I4F12>()),
+    ] {
+        assert!(n.is_some_and(|n| n <= 1_000), "{name}: {n:?} steps");
+    }
+}
+
+/// Float normalization saturates instead of returning an infinite norm.
+#[test]
+fn float_accel_norm_is_finite_for_huge_samples() {
+    let mut est = Config::ARTICLE.build::<f32>().unwrap();
+    let dt = TimeStep::<f32>::from_hz(100).unwrap();
+    let out = est.update([f32::MAX, f32::MAX, 0.0], [0.0; 3], dt);
+    assert!(out.accel_norm.is_finite() && out.accel_norm == f32::MAX);
+}
+
+/// A start-up time of −0.0 s is 0 s.
+#[test]
+fn negative_zero_startup_is_accepted() {
+    let cfg = Config {
+        gyro_bias: Some(inclino::GyroBias {
+            startup_s: -0.0,
+            ..inclino::GyroBias::DEFAULT
+        }),
+        ..Config::ROTATION
+    };
+    assert!(cfg.build::<I4F12>().is_ok());
+    assert!(cfg.build::<f64>().is_ok());
+}
+
+/// Estimators are `Send` and `Sync` in generic code.
+#[test]
+fn estimators_are_send_and_sync() {
+    fn check<X: Send + Sync>() {}
+    fn generic<T: Scalar>() {
+        check::<inclino::DynEstimator<T>>();
+        check::<inclino::presets::Tuned<T>>();
+    }
+    generic::<f32>();
+    generic::<I6F10>();
+}
+
+/// The article's mode in fixed point near the horizon, upside down, with clean still
+/// input: it must come back (it used to lock 92° off in I4F12 at wGyro 50).
+#[test]
+fn article_mode_leaves_the_horizon() {
+    fn run<T: Scalar>(w: f64) -> Option<usize> {
+        let cfg = Config {
+            weight: Weight::WGyro(w),
+            ..Config::ARTICLE
+        };
+        let mut est = cfg.build::<T>().ok()?;
+        let dt = TimeStep::<T>::from_hz(100).ok()?;
+        est.set_state(q([0.6124, 0.6124, -0.5]), [T::ZERO; 3]);
+        steps_to_recover(&mut est, [0.0, 0.0, 1.0], dt, 100_000)
+    }
+    for w in [10.0, 50.0, 200.0] {
+        // The bound of a first-order filter of τ = T·(1 + w) (tan(θ/2) decays as e^(−t/τ)):
+        // from 120° to the recovery angle (60°), or the recovery period (1 s) if that is
+        // sooner, then from 60° to 1°; 2 % and 2 steps of margin.
+        let tau_steps = 1.0 + w;
+        let to_60 = (120f64.to_radians() / 2.0).tan().ln() - (30f64.to_radians()).tan().ln();
+        let to_1 = (30f64.to_radians()).tan().ln() - (0.5f64.to_radians()).tan().ln();
+        let limit = ((to_60 * tau_steps).min(100.0) + to_1 * tau_steps) * 1.02 + 2.0;
+        let limit = limit as usize;
+        for (name, n) in [
+            ("f32", run::<f32>(w)),
+            ("I16F16", run::<I16F16>(w)),
+            ("I4F12", run::<I4F12>(w)),
+            ("I6F10", run::<I6F10>(w)),
+        ] {
+            assert!(n.is_some_and(|n| n <= limit), "w = {w}, {name}: {n:?} steps (limit {limit})");
+        }
+    }
+}
+
+/// The dead band at rest: from 10° off, clean still input brings the estimate within 2 LSB
+/// of angle of the truth.
+#[test]
+fn dead_band_at_rest_is_two_lsb() {
+    fn run<T: Scalar>(cfg: Config, lsb_rad: f64) -> (f64, f64) {
+        let Ok(mut est) = cfg.build::<T>() else {
+            return (f64::NAN, 0.0);
+        };
+        let Ok(dt) = TimeStep::<T>::from_hz(100) else {
+            return (f64::NAN, 0.0);
+        };
+        let a = 10f64.to_radians();
+        est.set_state(q([a.sin(), 0.0, a.cos()]), [T::ZERO; 3]);
+        let mut last = 0.0;
+        for _ in 0..20_000 {
+            last = angle_deg(est.update(q([0.0, 0.0, 1.0]), [T::ZERO; 3], dt).rest, [0.0, 0.0, 1.0]);
+        }
+        (last, 2.0 * lsb_rad.to_degrees())
+    }
+    let rot = Config {
+        mode: ModeConfig::Rotation,
+        ..Config::ARTICLE
+    };
+    for (label, cfg) in [("article", Config::ARTICLE), ("rotation", rot), ("tuned", Config::ROTATION)] {
+        for (name, (got, bound)) in [
+            ("I16F16", run::<I16F16>(cfg, 2f64.powi(-16))),
+            ("I4F12", run::<I4F12>(cfg, 2f64.powi(-12))),
+            ("I5F11", run::<I5F11>(cfg, 2f64.powi(-11))),
+            ("I6F10", run::<I6F10>(cfg, 2f64.powi(-10))),
+        ] {
+            assert!(got <= bound, "{label} {name}: {got:.4}° left at rest (bound {bound:.4}°)");
+        }
+    }
+}
