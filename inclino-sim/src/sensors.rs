@@ -13,6 +13,8 @@
 //!
 //! White noise is Gaussian with a standard deviation `density · sqrt(rate / 2)` (the noise
 //! density over the Nyquist band), so the same sensor is noisier per sample at a higher rate.
+//! (A real sensor whose digital low-pass is narrower than the Nyquist band has less noise per
+//! sample at its higher output rates than this model gives.)
 
 use crate::rng::SplitMix64;
 use crate::trajectory::{quat_conj, quat_log, quat_mul, quat_rotate_inv, up_from_quat, Trajectory};
