@@ -231,7 +231,7 @@ fn parse_broad(path: &str) -> Result<Run, Box<dyn Error>> {
 
 fn print_table(runs: &[Run], moving_note: &str) -> Vec<[f64; 3]> {
     println!(
-        "{:<24} {:>9} {:>7} {:>7} | {:>16} {:>16} {:>16}",
+        "{:<44} {:>9} {:>7} {:>7} | {:>16} {:>16} {:>16}",
         "input",
         "rate_Hz",
         "moving",
@@ -241,7 +241,7 @@ fn print_table(runs: &[Run], moving_note: &str) -> Vec<[f64; 3]> {
         PEERS[2].name()
     );
     println!(
-        "{:<24} {:>9} {:>7} {:>7} | {:>16} {:>16} {:>16}",
+        "{:<44} {:>9} {:>7} {:>7} | {:>16} {:>16} {:>16}",
         "", "", "samples", "samples", "mov / all (deg)", "mov / all (deg)", "mov / all (deg)"
     );
     let mut moving_rmse = Vec::new();
@@ -258,7 +258,7 @@ fn print_table(runs: &[Run], moving_note: &str) -> Vec<[f64; 3]> {
         }
         moving_rmse.push(row);
         println!(
-            "{:<24} {:>9.3} {:>7} {:>7} | {:>16} {:>16} {:>16}",
+            "{:<44} {:>9.3} {:>7} {:>7} | {:>16} {:>16} {:>16}",
             run.name, run.rate_hz, counts.0, counts.1, cells[0], cells[1], cells[2]
         );
     }
