@@ -62,6 +62,12 @@ impl<T: Scalar> TimeStep<T> {
         }
     }
 
+    /// The step as a coefficient (what the modes multiply rates by).
+    #[inline]
+    pub fn coef(&self) -> Coef<T> {
+        self.coef
+    }
+
     /// The step, s (for host code and reports: floating point).
     pub fn seconds(&self) -> f64 {
         self.coef.to_f64()
