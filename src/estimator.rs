@@ -160,9 +160,9 @@ pub struct Output<T> {
     pub gyro_rejected: bool,
     /// The state holds an estimate (a valid accelerometer sample has been seen).
     pub initialized: bool,
-    /// The accelerometer's vote had disagreed with `Rest` by more than
-    /// [`RECOVERY_ANGLE_DEG`] for [`RECOVERY_S`]: `Rest` was set to the vote (a state the
-    /// weighted average cannot leave, such as the antipode, cannot last).
+    /// The accelerometer had disagreed with `Rest` by more than [`RECOVERY_ANGLE_DEG`]
+    /// for [`RECOVERY_S`] of usable samples: `Rest` (and the low-pass) were set to the
+    /// sample (a state the weighted average cannot leave, such as the antipode, cannot last).
     pub recovered: bool,
 }
 
@@ -387,16 +387,16 @@ where
         let vote = self
             .lowpass
             .vote(self.rest, accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
-        if let Some(v) = vote {
-            // cos 60° = 1/2.
-            if dot(v, self.rest) < T::ONE.half() {
+        // The recovery clock runs while the accelerometer sample itself (not the filtered
+        // vote, which may be stale) disagrees with Rest by more than 60° (cos 60° = 1/2).
+        if let (Some((unit, _)), true) = (acc, usable) {
+            if dot(unit, self.rest) < T::ONE.half() {
                 self.disagree_q16 = self.disagree_q16.saturating_add(self.k.dt_q16);
                 if self.disagree_q16 >= RECOVERY_S << 16 {
                     self.disagree_q16 = 0;
-                    self.rest = v;
-                    self.mode.reset(v);
+                    self.set_rest(unit, accel);
                     out.recovered = true;
-                    out.rest = v;
+                    out.rest = unit;
                     return out;
                 }
             } else {
@@ -554,9 +554,9 @@ pub(crate) struct UnitAcc<T: Scalar> {
     newton_limit: Option<Value<T>>,
 }
 
-/// Most Newton steps in one update: from `| |R|² − 1 | ≤ 1/2` the error is below
-/// `2^−20` after four.
-const MAX_NEWTON_STEPS: u32 = 5;
+/// Newton steps before the last two in one update: from `| |R|² − 1 | ≤ 1/2` three bring
+/// the error below `2^−10`, within the limit of every format.
+const MAX_EXTRA_NEWTON_STEPS: u32 = 3;
 
 /// `−1/2` as a coefficient (the Newton step).
 const fn minus_half<T: Scalar>() -> Coef<T> {
@@ -609,8 +609,16 @@ impl<T: Scalar> UnitAcc<T> {
         match self.newton_limit {
             Some(limit) if len_err.abs_s() <= T::ONE.half() => {
                 let half = minus_half::<T>();
-                let mut steps = 0;
-                while steps < 2 || (len_err.abs_s() > limit.get() && steps < MAX_NEWTON_STEPS) {
+                // Steps until the error is within the limit (at most three from 1/2), then
+                // the two that bring it below an LSB.
+                let mut extra = 0;
+                let mut last = 0;
+                while last < 2 {
+                    if len_err.abs_s() > limit.get() && extra < MAX_EXTRA_NEWTON_STEPS {
+                        extra += 1;
+                    } else {
+                        last += 1;
+                    }
                     let [c0, c1, c2] = acc;
                     let [n0, n1, n2] = now;
                     acc = [
@@ -620,7 +628,6 @@ impl<T: Scalar> UnitAcc<T> {
                     ];
                     now = acc.map(T::from_acc);
                     len_err = dot(now, now).sub_s(T::ONE);
-                    steps += 1;
                 }
                 self.acc = acc;
                 now
