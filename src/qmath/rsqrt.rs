@@ -1,0 +1,131 @@
+//! `rsqrt`: normalisation by leading zeros, 24-entry seed table, Newton, no division.
+
+#[cfg(doc)]
+use super::bounds; // the error bounds the documentation links to
+use super::mul_hi_round_u32;
+
+/// `2 / (sqrt(k/8) + sqrt((k+1)/8))`, the minimax constant for `1/sqrt(m)` on
+/// `[k/8, (k+1)/8)`, k = 8..=31, in Q16 (max relative error of the seed 2.94 %, 2^-5.1).
+const RSQRT_SEED_Q16: [u16; 24] = [
+    63607, 60161, 57221, 54674, 52439, 50458, 48686, 47089, 45639, 44315, 43100, 41980, 40943,
+    39979, 39081, 38240, 37451, 36709, 36010, 35349, 34723, 34129, 33565, 33028,
+];
+
+// x = M * 2^-s with M in [2^30, 2^32) read as m = M 2^-30 in [1, 4), the shift s chosen with
+// the parity that makes the exponent even; then 1/sqrt(m) in (0.5, 1] by Newton
+// y' = y + y (1 - m y^2) / 2 from a seed accurate to 2^-5.1: one step in 16-bit precision
+// (2^-9.6), two in 32-bit (2^-18.6, then the arithmetic floor of about 2^-30). Newton from
+// a seed approaches from below; y is additionally capped below 1.0 so every product fits.
+
+/// One Newton step in 16-bit precision (values in `u32`): `m` in Q14 (`[2^14, 2^16)`),
+/// `y` in Q16 (< 2^16). Products: y^2 < 2^32, m * p < 2^32, y * |e| < 2^16 * 2^14.
+#[inline(always)]
+fn rsqrt_newton16(m: u32, y: u32) -> u32 {
+    // All three products rounded (not floored), so the residual carries no bias.
+    let p = (y * y + 0x8000) >> 16; // y^2, Q16; y <= 0xFFFF so the sum < 2^32
+    let mp = m * p; // m y^2, Q30, within (1 +- 0.06)^2 of 2^30 for a seeded y
+    let e = ((1i32 << 30).wrapping_sub(mp as i32) + (1 << 13)) >> 14; // 1 - m y^2, Q16, |e| < 2^13
+    let corr = (y * e.unsigned_abs() + (1 << 16)) >> 17; // y e / 2, Q16
+    let y = if e >= 0 { y + corr } else { y - corr };
+    if y > 0xFFFF {
+        0xFFFF
+    } else {
+        y
+    }
+}
+
+/// Seed: `m` in Q14 (`[2^14, 2^16)`), index floor(8 m) - 8 in 0..24.
+#[inline(always)]
+fn rsqrt_seed(m16: u32) -> u32 {
+    let k = ((m16 >> 11) as usize).saturating_sub(8);
+    let k = if k > 23 { 23 } else { k };
+    RSQRT_SEED_Q16[k] as u32
+}
+
+/// Reciprocal square root on raw Q bits: `1 / sqrt(x)`, saturating at `i32::MAX`.
+///
+/// - Domain: every bit pattern; `x <= 0 -> i32::MAX`; results above `i32::MAX` (tiny `x`,
+///   large `frac`) saturate to `i32::MAX`.
+/// - `frac`: 16..=29, clamped otherwise.
+/// - Method: division-free: leading-zero normalisation, 24-entry `u16` seed table, three
+///   Newton steps (one 16-bit, two with 32x32 high multiplies: 6 of them, no `u64` on
+///   32-bit targets).
+/// - Error (see [`bounds`]): on the hot range `x` in [0.25, 2]
+///   I16F16 [`bounds::RSQRT_I16F16`], I4F28 [`bounds::RSQRT_I4F28`],
+///   I3F29 [`bounds::RSQRT_I3F29`]; the full-domain figures are in `docs/TRIG.md`.
+#[inline(always)]
+pub fn rsqrt_i32(x: i32, frac: u32) -> i32 {
+    dispatch_i32!(rsqrt_i32_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
+    let frac = FRAC;
+    if x <= 0 {
+        return i32::MAX;
+    }
+    let xu = x as u32;
+    let lz = xu.leading_zeros(); // >= 1
+    let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 }; // s = frac (mod 2)
+    let m = xu << s; // [2^30, 2^32), m = M 2^-30 in [1, 4)
+    let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
+    let mut y = y16 << 15; // Q31, < 2^31
+    let mut k = 0;
+    while k < 2 {
+        // Rounded high products (not floors): the residual e carries no bias.
+        let p = mul_hi_round_u32(y << 1, y << 1); // y^2, Q32 (< 2^32: y < 2^31)
+        let mp = mul_hi_round_u32(m, p); // m y^2, Q30, within 2^-8 of 2^30
+        let e = (1i32 << 30).wrapping_sub(mp as i32); // |e| < 2^23
+        let corr = mul_hi_round_u32(e.unsigned_abs() << 1, y); // y e / 2, Q31
+        y = if e >= 0 { y + corr } else { y - corr };
+        if y > 0x7FFF_FFFF {
+            y = 0x7FFF_FFFF;
+        }
+        k += 1;
+    }
+    // value = m 2^(30 - s - frac); result = y 2^-31 2^-(30-s-frac)/2 2^frac = y 2^-sh.
+    let sh = 46 - ((s + 3 * frac) / 2) as i32;
+    if sh <= 0 {
+        // y >= 2^30 (y is within 2^-9 of 1/sqrt(m) > 0.5), so any left shift exceeds i32.
+        return if sh == 0 { y as i32 } else { i32::MAX };
+    }
+    // sh <= 46 - 48/2 = 22; the rounded y >> sh <= 2^30.
+    (((y >> (sh - 1) as u32) + 1) >> 1) as i32
+}
+
+/// 16-bit [`rsqrt_i32`]: `1 / sqrt(x)` saturating at `i16::MAX`, `x <= 0 -> i16::MAX`.
+///
+/// `frac`: 8..=13, clamped otherwise. Two Newton steps in 16-bit precision from the same seed
+/// table; `u32` arithmetic only. Error: I4F12 [`bounds::RSQRT_I4F12`] on [0.25, 2], and over
+/// all 32 767 positive inputs as given in `docs/TRIG.md`.
+#[inline(always)]
+pub fn rsqrt_i16(x: i16, frac: u32) -> i16 {
+    dispatch_i16!(rsqrt_i16_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
+    let frac = FRAC;
+    if x <= 0 {
+        return i16::MAX;
+    }
+    let xu = x as u16;
+    let lz = xu.leading_zeros(); // >= 1
+    let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 };
+    let m = ((xu << s) as u32) & 0xFFFF; // [2^14, 2^16), m = M 2^-14 in [1, 4)
+    let y = rsqrt_newton16(m, rsqrt_seed(m));
+    let y = rsqrt_newton16(m, y); // Q16, < 2^16
+                                  // value = m 2^(14 - s - frac); result = y 2^-16 2^-(14-s-frac)/2 2^frac = y 2^-sh.
+    let sh = 23 - ((s + 3 * frac) / 2) as i32;
+    if sh <= 0 {
+        // y >= 2^15, so y << k >= 2^15 > i16::MAX.
+        return i16::MAX;
+    }
+    // sh <= 23 - 24/2 = 11.
+    let r = ((y >> (sh - 1) as u32) + 1) >> 1;
+    if r > i16::MAX as u32 {
+        i16::MAX
+    } else {
+        r as i16
+    }
+}
