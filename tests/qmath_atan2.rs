@@ -7,7 +7,11 @@
 //!   `atan2_i16_all_pairs` (ignored: about 4 minutes on 2 cores for both states; last run,
 //!   over all 4 294 967 296 pairs: `u16` state max 0.6803 LSB, RMS 0.2971 LSB; `u32` state
 //!   max 0.6293 LSB, RMS 0.2968 LSB).
-//!   Both CORDIC states of `atan2_i16` (`u16` on AVR, `u32` elsewhere) run every sweep.
+//!   `atan2_i16` uses the `u16` CORDIC state on every target. With the `internals` feature
+//!   (`cargo test --test qmath_atan2 --features internals`) every 16-bit sweep runs on both
+//!   states through the test hooks, the `u16` one and a `u32` one measured beside it, and
+//!   the public function is checked to be the `u16` state; without it the sweeps run on the
+//!   public function, and an ignored test says what was left out.
 //! - I6F10 (`atan2_i16`, frac 10): the same sweep as I4F12 (same `x` set, all `y`, both
 //!   states); its full 2^32 sweep is `atan2_i6f10_all_pairs` (ignored, as long; last run:
 //!   see `docs/TRIG.md`).
@@ -25,14 +29,30 @@ mod common;
 
 use common::*;
 use inclino::qmath::bounds::{self, ErrorBound};
-use inclino::qmath::{__atan2_i16_narrow, __atan2_i16_wide, atan2_i16, atan2_i32};
+#[cfg(feature = "internals")]
+use inclino::qmath::{__atan2_i16_narrow, __atan2_i16_wide};
+use inclino::qmath::{atan2_i16, atan2_i32};
 
-/// The two CORDIC states of `atan2_i16` (u16 on AVR, u32 elsewhere): both are tested.
 type Atan2I16 = fn(i16, i16, u32) -> i16;
+
+/// The two CORDIC states of `atan2_i16` (the `u16` one it uses, and a `u32` one measured
+/// beside it): both are tested.
+#[cfg(feature = "internals")]
 const VARIANTS_I16: [(&str, Atan2I16); 2] = [
     ("u16 state", __atan2_i16_narrow),
     ("u32 state", __atan2_i16_wide),
 ];
+
+/// Without the test hooks: the public function (the `u16` state).
+#[cfg(not(feature = "internals"))]
+const VARIANTS_I16: [(&str, Atan2I16); 1] = [("public, u16 state", atan2_i16)];
+
+/// Makes the skip visible: without the `internals` feature the `u32`-state sweeps and the
+/// check that `atan2_i16` is the `u16` state do not run.
+#[cfg(not(feature = "internals"))]
+#[test]
+#[ignore = "needs --features internals (u32-state sweeps, public-is-u16-state check)"]
+fn atan2_i16_hooks_need_the_internals_feature() {}
 
 fn pi_bits(frac: u32) -> i64 {
     (core::f64::consts::PI * scale(frac)).round() as i64
@@ -192,6 +212,7 @@ fn atan2_i6f10_all_y() {
     }
 }
 
+#[cfg(feature = "internals")]
 #[test]
 fn atan2_i16_public_is_the_u16_state_on_every_target() {
     // One path everywhere, so firmware and host give the same bits.
@@ -236,9 +257,10 @@ fn exact_values_i16(atan2_i16: Atan2I16) {
     }
 }
 
-/// Every one of the 2^32 (y, x) pairs for I4F12, both CORDIC states. About 4 minutes on 2
-/// cores: run with
-/// `cargo test --test qmath_atan2 -- --ignored --nocapture` (test profile: overflow checks on).
+/// Every one of the 2^32 (y, x) pairs for I4F12, both CORDIC states (the public function
+/// alone without `internals`). About 4 minutes on 2 cores: run with
+/// `cargo test --test qmath_atan2 --features internals atan2_i16_all_pairs -- --ignored
+/// --nocapture` (test profile: overflow checks on).
 #[test]
 #[ignore]
 fn atan2_i16_all_pairs() {
@@ -249,8 +271,8 @@ fn atan2_i16_all_pairs() {
 }
 
 /// [`atan2_i16_all_pairs`] for I6F10 (frac 10): every one of the 2^32 pairs, both states.
-/// About 4 minutes on 2 cores:
-/// `cargo test --test qmath_atan2 atan2_i6f10_all_pairs -- --ignored --nocapture`.
+/// About 4 minutes on 2 cores: `cargo test --test qmath_atan2 --features internals
+/// atan2_i6f10_all_pairs -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn atan2_i6f10_all_pairs() {

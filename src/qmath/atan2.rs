@@ -227,25 +227,31 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_imp, frac, y, x)
 }
 
-/// The 16-bit CORDIC state `atan2_i16` uses on every target (exposed for the tests only).
+/// The 16-bit CORDIC state `atan2_i16` uses on every target (a test hook: only with the
+/// `internals` feature, no stability promise).
+#[cfg(feature = "internals")]
 #[doc(hidden)]
 #[inline]
 pub fn __atan2_i16_narrow(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_narrow, frac, y, x)
 }
 
-/// A 32-bit CORDIC state, measured beside it but not used (exposed for the tests only).
+/// A 32-bit CORDIC state, measured beside it but not used (a test hook: only with the
+/// `internals` feature, no stability promise).
+#[cfg(feature = "internals")]
 #[doc(hidden)]
 #[inline]
 pub fn __atan2_i16_wide(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_wide, frac, y, x)
 }
 
+#[cfg(feature = "internals")]
 #[inline]
 fn atan2_i16_narrow<const FRAC: u32>(y: i16, x: i16) -> i16 {
     atan2_i16_with::<FRAC, false>(y, x)
 }
 
+#[cfg(feature = "internals")]
 #[inline]
 fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
     atan2_i16_with::<FRAC, true>(y, x)

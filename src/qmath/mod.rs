@@ -114,7 +114,11 @@ mod rsqrt;
 mod sincos;
 mod sqrt;
 
-pub use atan2::{__atan2_i16_narrow, __atan2_i16_wide, atan2_i16, atan2_i32};
+/// Test hooks (feature `internals`, no stability promise).
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub use atan2::{__atan2_i16_narrow, __atan2_i16_wide};
+pub use atan2::{atan2_i16, atan2_i32};
 pub use rsqrt::{rsqrt_i16, rsqrt_i32};
 pub use sincos::{sin_cos_i16, sin_cos_i32};
 pub use sqrt::{sqrt_i16, sqrt_i32};
