@@ -15,7 +15,8 @@
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
 //!
 //! Units: accelerations in g, angular rates in rad/s, time in s, angles in rad.
-//! `#![no_std]`, no allocation, no `unsafe`; nothing in the library panics.
+//! `#![no_std]`, no allocation, no `unsafe` but the AVR multiply kernels' inline asm
+//! ([`qmath::mul`]); nothing in the library panics.
 //!
 //! ```
 //! use inclino::{Config, Estimator, TimeStep};
@@ -31,7 +32,12 @@
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 #![no_std]
-#![forbid(unsafe_code)]
+// `unsafe` is denied everywhere but in one module, `qmath::mul::avr` (AVR only): the inline-asm
+// multiply kernels, each with a portable twin giving the same bits.
+#![deny(unsafe_code)]
+// Inline asm on AVR is an unstable compiler feature (the AVR build already uses the unstable
+// `-Z build-std`).
+#![cfg_attr(target_arch = "avr", feature(asm_experimental_arch))]
 
 #[cfg(feature = "std")]
 extern crate std;

@@ -32,6 +32,7 @@
 //! that is read at run time lives in SRAM unless moved to program memory.
 
 pub mod bounds;
+pub mod mul;
 
 // ---------------------------------------------------------------------------------------------
 // Shared constants. These and each kernel's own (in its file) were generated with mpmath at

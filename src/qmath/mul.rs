@@ -1,0 +1,190 @@
+//! Widening multiplies for chips without a wide multiplier: 16×16→32 products and the
+//! products built on them, exact, with no 64-bit arithmetic.
+//!
+//! An 8-bit AVR has an 8×8→16 multiplier (`mul`, `muls`, `mulsu`; 2 cycles each) and a
+//! Cortex-M0 a 32×32→32 one (`muls`, low word only). Written as `a as i32 * b as i32`, a
+//! 16×16→32 product is one `muls` on the M0 (after the two sign or zero extensions) but a
+//! general 32×32→32 library call on the AVR, where only four 8×8 products are needed. So:
+//!
+//! - every kernel here has a **portable twin**, `NAME_portable`: plain Rust, the reference,
+//!   compiled on every target and tested on the host against `i64` arithmetic;
+//! - on an AVR core with the hardware multiplier (`target_arch = "avr"` with the target
+//!   features `mul` and `movw`: every ATmega, not the reduced ATtiny cores) the public `NAME`
+//!   runs `NAME_avr`, an inline-asm sequence after Atmel's application note AVR201 (the only
+//!   `unsafe` in the crate, in the private module `mul::avr`, which alone allows it);
+//!   everywhere else `NAME` is `NAME_portable`.
+//!
+//! The asm kernels exist only when building for AVR, so the host tests cannot run them; the
+//! AVR harness can checksum `NAME_avr` against `NAME_portable` on the simulated chip. The
+//! pairs are:
+//!
+//! | kernel | AVR asm (AVR with `mul` only) | portable twin |
+//! | --- | --- | --- |
+//! | [`mul_i16_i16_i32`] | `mul_i16_i16_i32_avr` | [`mul_i16_i16_i32_portable`] |
+//! | [`mul_u16_u16_u32`] | `mul_u16_u16_u32_avr` | [`mul_u16_u16_u32_portable`] |
+//! | [`mul_i16_u16_i32`] | `mul_i16_u16_i32_avr` | [`mul_i16_u16_i32_portable`] |
+//! | [`mul_i32_i16_hi`] | `mul_i32_i16_hi_avr` (the two asm kernels above) | [`mul_i32_i16_hi_portable`] |
+//!
+//! [`mul_q_i16`] (rounded, saturating Q-format product) has no twin of its own: it is
+//! [`mul_i16_i16_i32`] followed by a rounded shift and a clamp in plain Rust.
+//!
+//! Expected cost on the ATmega328P, counted from the instruction sequences (`mul`, `muls`,
+//! `mulsu` 2 cycles, every other instruction here 1), not measured: signed 16×16→32, 18
+//! instructions, 22 cycles; unsigned, 16 instructions, 20 cycles; signed×unsigned, 17
+//! instructions, 21 cycles. Each count includes 3 cycles that keep the register contract
+//! of the compiler (`r0` saved and restored, `r1`, the zero register, cleared after the
+//! multiplies clobber it), and excludes the moves the compiler adds to place the operands
+//! in `r20`–`r23` (at most 4 instructions, often fewer). [`mul_i32_i16_hi`] is one signed
+//! and one signed×unsigned kernel plus a 32-bit add and a 16-bit arithmetic shift (taking
+//! the high half is a register choice): about 50 cycles. On the Cortex-M0 the twins are used:
+//! one `muls` (1 cycle on the single-cycle multiplier option) per 16×16 product.
+//!
+//! Nothing here panics or overflows: every product's range is stated beside it.
+
+#[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+#[allow(unsafe_code)]
+mod avr;
+
+#[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+pub use avr::{mul_i16_i16_i32_avr, mul_i16_u16_i32_avr, mul_u16_u16_u32_avr};
+
+/// Exact signed 16×16→32 product `a * b`.
+///
+/// Range `[-2^30 + 2^15, 2^30]` (the largest is `i16::MIN * i16::MIN`), so it always fits.
+/// On AVR this is the asm kernel `mul_i16_i16_i32_avr`; elsewhere
+/// [`mul_i16_i16_i32_portable`].
+#[inline(always)]
+pub fn mul_i16_i16_i32(a: i16, b: i16) -> i32 {
+    #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+    {
+        avr::mul_i16_i16_i32_avr(a, b)
+    }
+    #[cfg(not(all(target_arch = "avr", target_feature = "mul", target_feature = "movw")))]
+    {
+        mul_i16_i16_i32_portable(a, b)
+    }
+}
+
+/// Portable twin and reference of [`mul_i16_i16_i32`]: `a as i32 * b as i32`.
+#[inline(always)]
+pub fn mul_i16_i16_i32_portable(a: i16, b: i16) -> i32 {
+    // |a|, |b| <= 2^15: |a b| <= 2^30.
+    a as i32 * b as i32
+}
+
+/// Exact unsigned 16×16→32 product `a * b`, at most `(2^16 - 1)^2 < 2^32`.
+///
+/// On AVR the asm kernel `mul_u16_u16_u32_avr`; elsewhere [`mul_u16_u16_u32_portable`].
+#[inline(always)]
+pub fn mul_u16_u16_u32(a: u16, b: u16) -> u32 {
+    #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+    {
+        avr::mul_u16_u16_u32_avr(a, b)
+    }
+    #[cfg(not(all(target_arch = "avr", target_feature = "mul", target_feature = "movw")))]
+    {
+        mul_u16_u16_u32_portable(a, b)
+    }
+}
+
+/// Portable twin and reference of [`mul_u16_u16_u32`]: `a as u32 * b as u32`.
+#[inline(always)]
+pub fn mul_u16_u16_u32_portable(a: u16, b: u16) -> u32 {
+    // a, b <= 2^16 - 1: a b <= 2^32 - 2^17 + 1.
+    a as u32 * b as u32
+}
+
+/// Exact signed×unsigned 16×16→32 product `a * b` (`a` signed, `b` unsigned).
+///
+/// Range `[-2^15 (2^16 - 1), (2^15 - 1)(2^16 - 1)]` = `[-2 147 450 880, 2 147 385 345]`,
+/// inside `i32`. On AVR the asm kernel `mul_i16_u16_i32_avr`; elsewhere
+/// [`mul_i16_u16_i32_portable`].
+#[inline(always)]
+pub fn mul_i16_u16_i32(a: i16, b: u16) -> i32 {
+    #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+    {
+        avr::mul_i16_u16_i32_avr(a, b)
+    }
+    #[cfg(not(all(target_arch = "avr", target_feature = "mul", target_feature = "movw")))]
+    {
+        mul_i16_u16_i32_portable(a, b)
+    }
+}
+
+/// Portable twin and reference of [`mul_i16_u16_i32`]: `a as i32 * b as i32`.
+#[inline(always)]
+pub fn mul_i16_u16_i32_portable(a: i16, b: u16) -> i32 {
+    // The range stated on `mul_i16_u16_i32` fits i32.
+    a as i32 * b as i32
+}
+
+/// `floor(a * b / 2^16)`, exact, for every `a` and `b`: the high 32 bits of the 48-bit
+/// product (`(a as i64 * b as i64) >> 16`), computed without any 64-bit arithmetic.
+///
+/// `a = ah 2^16 + al` with `ah = a >> 16` (signed) and `al = a & 0xFFFF` (unsigned), so
+/// `a b / 2^16 = ah b + al b / 2^16` and, `ah b` being an integer,
+/// `floor(a b / 2^16) = ah b + floor(al b / 2^16)`: one signed 16×16 product and one
+/// signed×unsigned one shifted right arithmetically (a floor, also for negative products).
+/// `|ah b| <= 2^30` and `|floor(al b / 2^16)| <= 2^15`, so the sum fits `i32`; the result
+/// lies in `[-2^30, 2^30]`. Floor, not rounded: add `2^15` to a product first by other
+/// means if a rounded high half is wanted.
+///
+/// On AVR this calls the asm kernels (`mul_i32_i16_hi_avr`); elsewhere
+/// [`mul_i32_i16_hi_portable`].
+#[inline(always)]
+pub fn mul_i32_i16_hi(a: i32, b: i16) -> i32 {
+    #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+    {
+        mul_i32_i16_hi_avr(a, b)
+    }
+    #[cfg(not(all(target_arch = "avr", target_feature = "mul", target_feature = "movw")))]
+    {
+        mul_i32_i16_hi_portable(a, b)
+    }
+}
+
+/// Portable twin and reference of [`mul_i32_i16_hi`]: the same split on the portable
+/// 16×16 kernels.
+#[inline(always)]
+pub fn mul_i32_i16_hi_portable(a: i32, b: i16) -> i32 {
+    let ah = (a >> 16) as i16; // in [-2^15, 2^15 - 1]: exact
+    let al = a as u16; // the low 16 bits
+    mul_i16_i16_i32_portable(ah, b) + (mul_i16_u16_i32_portable(b, al) >> 16)
+}
+
+/// [`mul_i32_i16_hi`] on the AVR asm kernels (AVR only): one signed and one
+/// signed×unsigned 16×16→32 asm multiply.
+#[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+#[inline(always)]
+pub fn mul_i32_i16_hi_avr(a: i32, b: i16) -> i32 {
+    let ah = (a >> 16) as i16;
+    let al = a as u16;
+    avr::mul_i16_i16_i32_avr(ah, b) + (avr::mul_i16_u16_i32_avr(b, al) >> 16)
+}
+
+/// Q-format product of two 16-bit values with `frac` fractional bits, rounded to nearest
+/// and saturating: `clamp(round(a * b / 2^frac))` on raw bits, ties rounded up (towards
+/// +infinity), clamped to `[i16::MIN, i16::MAX]`.
+///
+/// `frac`: 0..=15 (Q15 is 15, I4F12 is 12, I6F10 is 10); a larger `frac` is read as 15,
+/// never a panic. Error ≤ 0.5 LSB whenever the exact product is inside the range. One
+/// [`mul_i16_i16_i32`] (the asm kernel on AVR), then `(p + 2^(frac-1)) >> frac` in `i32`:
+/// `|p| <= 2^30`, so adding `2^14` cannot overflow. The only input pair that saturates at
+/// `frac = 15` is `(i16::MIN, i16::MIN)` (`1.0` is not in Q15); at smaller `frac`, every
+/// product beyond the format's range. With a constant `frac` the shift is unrolled.
+///
+/// This rounds to nearest; `fixed`'s `*` on two `FixedI16` values floors (tested for I4F12
+/// in `tests/qmath_mul.rs`), so this result is the same or one LSB above it.
+#[inline(always)]
+pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
+    let p = mul_i16_i16_i32(a, b);
+    let f = if frac > 15 { 15 } else { frac };
+    let r = if f == 0 { p } else { (p + (1 << (f - 1))) >> f };
+    if r > i16::MAX as i32 {
+        i16::MAX
+    } else if r < i16::MIN as i32 {
+        i16::MIN
+    } else {
+        r as i16
+    }
+}

@@ -1,0 +1,167 @@
+//! The AVR inline-asm multiply kernels: the one place in the crate where `unsafe` is
+//! allowed (the crate root denies it, and this module alone allows it), for the `asm!`
+//! blocks below and nothing else. Compiled only for `target_arch = "avr"` with the
+//! `mul` and `movw` target features (the ATmega cores).
+//!
+//! Each kernel is the instruction sequence of Atmel's application note AVR201 ("Using the
+//! AVR hardware multiplier") for its operand types, and each has a portable twin in
+//! `super` that gives the same bits (the twin is the reference the host tests check).
+//!
+//! Register contract (the compiler's, for inline asm on AVR):
+//! - `mul`, `muls` and `mulsu` write their product to `r1:r0`. `r1` is the zero register
+//!   the compiler relies on: it is cleared before the block ends. `r0` cannot be an operand
+//!   and must be given back unchanged: it is saved in a scratch register first and restored
+//!   last.
+//! - `muls` takes `r16`–`r31` and `mulsu` only `r16`–`r23`, a set no register class
+//!   describes, so the signed kernels pin their inputs: the first operand in `r23:r22`, the
+//!   second in `r21:r20` (call-clobbered registers, as in AVR201).
+//! - Every output is written while inputs are still to be read, so outputs are early
+//!   clobbers (`out`, not `lateout`) and cannot share a register with an input.
+//! - The status register is changed (`options` without `preserves_flags`); no memory and
+//!   no stack are touched.
+//!
+//! Cost (not measured; `mul*` 2 cycles, the rest 1): signed 22 cycles, unsigned 20,
+//! signed×unsigned 21, each including the 3 cycles of the `r0`/`r1` contract.
+
+use core::arch::asm;
+
+/// Signed 16×16→32 on the AVR hardware multiplier (AVR201 "muls16x16_32"): the twin of
+/// `super::mul_i16_i16_i32_portable`. 18 instructions, 22 cycles.
+///
+/// `a = ah 2^8 + al`, `b = bh 2^8 + bl` (high bytes signed, low bytes unsigned):
+/// `a b = ah bh 2^16 + (ah bl + bh al) 2^8 + al bl`. The two cross products are signed
+/// 16-bit values added at byte 1: `mulsu` leaves the product's sign in the carry flag, and
+/// `sbc hi_h, zero` subtracts it from byte 3, which is the sign extension (a negative
+/// 16-bit `p` at byte 1 is `(p + 2^16) 2^8 - 2^24`). The exact product fits 32 bits, so
+/// the byte-wise sum modulo 2^32 is the product.
+#[inline(always)]
+pub fn mul_i16_i16_i32_avr(a: i16, b: i16) -> i32 {
+    let [al, ah] = a.to_le_bytes();
+    let [bl, bh] = b.to_le_bytes();
+    let hi: u16;
+    let lo: u16;
+    // SAFETY: registers only (no memory, no stack): r0 is saved to `t` and restored, r1 is
+    // cleared at the end (it was zero on entry, as the compiler keeps it), every other
+    // register written is an output or a declared scratch; SREG is clobbered as declared.
+    unsafe {
+        asm!(
+            "mov {t}, r0",
+            "clr {z}",
+            "muls r23, r21",     // ah * bh, signed
+            "movw {hi:l}, r0",
+            "mul r22, r20",      // al * bl, unsigned
+            "movw {lo:l}, r0",
+            "mulsu r23, r20",    // ah * bl, signed * unsigned; C = sign
+            "sbc {hi:h}, {z}",
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mulsu r21, r22",    // bh * al, signed * unsigned; C = sign
+            "sbc {hi:h}, {z}",
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mov r0, {t}",
+            "clr r1",
+            in("r23") ah,
+            in("r22") al,
+            in("r21") bh,
+            in("r20") bl,
+            hi = out(reg_pair) hi,
+            lo = out(reg_pair) lo,
+            z = out(reg) _,
+            t = out(reg) _,
+            options(pure, nomem, nostack),
+        );
+    }
+    (((hi as u32) << 16) | lo as u32) as i32
+}
+
+/// Unsigned 16×16→32 (AVR201 "mul16x16_32"): the twin of
+/// `super::mul_u16_u16_u32_portable`. 16 instructions, 20 cycles. `mul` takes any
+/// register, so the inputs are not pinned.
+#[inline(always)]
+pub fn mul_u16_u16_u32_avr(a: u16, b: u16) -> u32 {
+    let [al, ah] = a.to_le_bytes();
+    let [bl, bh] = b.to_le_bytes();
+    let hi: u16;
+    let lo: u16;
+    // SAFETY: as in `mul_i16_i16_i32_avr`: registers only, r0 restored, r1 cleared.
+    unsafe {
+        asm!(
+            "mov {t}, r0",
+            "clr {z}",
+            "mul {ah}, {bh}",
+            "movw {hi:l}, r0",
+            "mul {al}, {bl}",
+            "movw {lo:l}, r0",
+            "mul {ah}, {bl}",
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mul {bh}, {al}",
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mov r0, {t}",
+            "clr r1",
+            ah = in(reg) ah,
+            al = in(reg) al,
+            bh = in(reg) bh,
+            bl = in(reg) bl,
+            hi = out(reg_pair) hi,
+            lo = out(reg_pair) lo,
+            z = out(reg) _,
+            t = out(reg) _,
+            options(pure, nomem, nostack),
+        );
+    }
+    ((hi as u32) << 16) | lo as u32
+}
+
+/// Signed×unsigned 16×16→32 (`a` signed, `b` unsigned; AVR201's signed scheme with the
+/// unsigned operand's high byte): the twin of `super::mul_i16_u16_i32_portable`.
+/// 17 instructions, 21 cycles.
+///
+/// `a b = ah bh 2^16 + (ah bl + al bh) 2^8 + al bl` with `ah` signed and `al`, `bh`, `bl`
+/// unsigned: `ah bh` and `ah bl` by `mulsu` (the second sign-extended by `sbc` as in
+/// `mul_i16_i16_i32_avr`), `al bh` and `al bl` by `mul`. The exact product fits `i32`.
+#[inline(always)]
+pub fn mul_i16_u16_i32_avr(a: i16, b: u16) -> i32 {
+    let [al, ah] = a.to_le_bytes();
+    let [bl, bh] = b.to_le_bytes();
+    let hi: u16;
+    let lo: u16;
+    // SAFETY: as in `mul_i16_i16_i32_avr`: registers only, r0 restored, r1 cleared.
+    unsafe {
+        asm!(
+            "mov {t}, r0",
+            "clr {z}",
+            "mulsu r23, r21",    // ah * bh, signed * unsigned
+            "movw {hi:l}, r0",
+            "mul r22, r20",      // al * bl
+            "movw {lo:l}, r0",
+            "mulsu r23, r20",    // ah * bl, signed * unsigned; C = sign
+            "sbc {hi:h}, {z}",
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mul r21, r22",      // bh * al, unsigned
+            "add {lo:h}, r0",
+            "adc {hi:l}, r1",
+            "adc {hi:h}, {z}",
+            "mov r0, {t}",
+            "clr r1",
+            in("r23") ah,
+            in("r22") al,
+            in("r21") bh,
+            in("r20") bl,
+            hi = out(reg_pair) hi,
+            lo = out(reg_pair) lo,
+            z = out(reg) _,
+            t = out(reg) _,
+            options(pure, nomem, nostack),
+        );
+    }
+    (((hi as u32) << 16) | lo as u32) as i32
+}
