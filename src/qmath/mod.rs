@@ -18,6 +18,10 @@
 //! A `frac` outside the documented range (16..=29 for the `i32` kernels, 8..=13 for the `i16`
 //! kernels) is a caller error; the nearest supported format is used, never a panic.
 //!
+//! The widening multiplies for 8-bit AVR and Cortex-M0 (16×16→32 products, a 32×16 high
+//! product without 64-bit arithmetic, a rounded Q-format product), with inline-asm kernels
+//! on AVR, are in [`mul`].
+//!
 //! One file per kernel: `atan2.rs`, `sincos.rs`, `sqrt.rs`, `rsqrt.rs`; this module keeps the
 //! shared table, the `frac` dispatch and the multiply and shift helpers, and re-exports the
 //! kernels, so every path is `inclino::qmath::NAME`.

@@ -3,8 +3,10 @@
 //!
 //! An 8-bit AVR has an 8×8→16 multiplier (`mul`, `muls`, `mulsu`; 2 cycles each) and a
 //! Cortex-M0 a 32×32→32 one (`muls`, low word only). Written as `a as i32 * b as i32`, a
-//! 16×16→32 product is one `muls` on the M0 (after the two sign or zero extensions) but a
-//! general 32×32→32 library call on the AVR, where only four 8×8 products are needed. So:
+//! 16×16→32 product is one `muls` on the M0 but, on the AVR, the operands are widened to
+//! 32 bits and passed to libgcc's general 32×32→32 `__mulsi3`, where four 8×8 products
+//! would do: `__mulsi3` runs 10 `mul`s through three nested calls, about 70 cycles by the
+//! count of its instructions, before the caller's widening and moves. So:
 //!
 //! - every kernel here has a **portable twin**, `NAME_portable`: plain Rust, the reference,
 //!   compiled on every target and tested on the host against `i64` arithmetic;
@@ -36,8 +38,9 @@
 //! multiplies clobber it), and excludes the moves the compiler adds to place the operands
 //! in `r20`–`r23` (at most 4 instructions, often fewer). [`mul_i32_i16_hi`] is one signed
 //! and one signed×unsigned kernel plus a 32-bit add and a 16-bit arithmetic shift (taking
-//! the high half is a register choice): about 50 cycles. On the Cortex-M0 the twins are used:
-//! one `muls` (1 cycle on the single-cycle multiplier option) per 16×16 product.
+//! the high half is a register choice): about 55 cycles with the moves between the two. On
+//! the Cortex-M0 the twins are used: one `muls` (1 cycle on the single-cycle multiplier
+//! option) per 16×16 product.
 //!
 //! Nothing here panics or overflows: every product's range is stated beside it.
 
