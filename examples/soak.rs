@@ -45,7 +45,11 @@ impl Rng {
     }
     fn unit(&mut self) -> [f64; 3] {
         loop {
-            let v = [self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0)];
+            let v = [
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            ];
             let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             if n > 0.1 && n <= 1.0 {
                 return v.map(|c| c / n);
@@ -99,13 +103,17 @@ struct Tally {
     steps: u64,
     sequences: u64,
     recover_max_over_bound: f64,
+    recover_max_over_aim: f64,
     recover_worst_s: f64,
     not_recovered: u64,
 }
 
 fn angle_deg(v: [f64; 3], w: [f64; 3]) -> f64 {
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    ((v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / n).clamp(-1.0, 1.0).acos().to_degrees()
+    ((v[0] * w[0] + v[1] * w[1] + v[2] * w[2]) / n)
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
 }
 
 fn unit_bound<T: Scalar>() -> f64 {
@@ -130,7 +138,11 @@ fn hostile<T: Scalar>(r: &mut Rng, class: u64, i: usize) -> ([T; 3], [T; 3]) {
             // A spin at 30 rad/s about z, with gravity along x turning in the sensor frame.
             let a = 30.0 * i as f64 * 0.005;
             (
-                [T::from_f64(a.cos()), T::from_f64(-a.sin()), T::from_f64(0.1)],
+                [
+                    T::from_f64(a.cos()),
+                    T::from_f64(-a.sin()),
+                    T::from_f64(0.1),
+                ],
                 [T::ZERO, T::ZERO, T::from_f64(30.0)],
             )
         }
@@ -161,15 +173,25 @@ fn check_output<T: Scalar>(
     }
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     if (n - 1.0).abs() > unit_bound::<T>() {
-        return Err(format!("| |Rest| - 1 | = {:e} > {:e}", (n - 1.0).abs(), unit_bound::<T>()));
+        return Err(format!(
+            "| |Rest| - 1 | = {:e} > {:e}",
+            (n - 1.0).abs(),
+            unit_bound::<T>()
+        ));
     }
     let accel_bad = T::normalize3(accel).is_none();
     if out.accel_rejected != accel_bad {
-        return Err(format!("accel_rejected = {} for {accel:?}", out.accel_rejected));
+        return Err(format!(
+            "accel_rejected = {} for {accel:?}",
+            out.accel_rejected
+        ));
     }
     let gyro_bad = !gyro.iter().all(|g| g.is_finite());
     if out.gyro_rejected != gyro_bad {
-        return Err(format!("gyro_rejected = {} for {gyro:?}", out.gyro_rejected));
+        return Err(format!(
+            "gyro_rejected = {} for {gyro:?}",
+            out.gyro_rejected
+        ));
     }
     if was_init && !out.initialized {
         return Err("initialized fell".into());
@@ -178,7 +200,10 @@ fn check_output<T: Scalar>(
 }
 
 fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
-    let mut r = Rng(seed ^ name.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(b as u64)));
+    let mut r = Rng(seed
+        ^ name
+            .bytes()
+            .fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(b as u64)));
     let mut t = Tally::default();
     while t.steps < steps {
         let cfg = random_config(&mut r);
@@ -202,7 +227,8 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
             };
             let was = est.is_initialized();
             let out = est.update(a, g, step);
-            check_output(&out, a, g, was).map_err(|e| format!("{name} {cfg:?} class {class}: {e}"))?;
+            check_output(&out, a, g, was)
+                .map_err(|e| format!("{name} {cfg:?} class {class}: {e}"))?;
         }
         t.steps += 2_000;
         t.sequences += 1;
@@ -227,6 +253,7 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
             Some(s) => {
                 t.recover_worst_s = t.recover_worst_s.max(s);
                 t.recover_max_over_bound = t.recover_max_over_bound.max(s / bound_s);
+                t.recover_max_over_aim = t.recover_max_over_aim.max(s / (3.0 * tau + 1.0));
             }
             None => t.not_recovered += 1,
         }
@@ -242,23 +269,37 @@ macro_rules! all_types {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
-    let steps: u64 = arg("--steps").and_then(|s| s.parse().ok()).unwrap_or(10_000_000);
+    let arg = |k: &str| {
+        args.iter()
+            .position(|a| a == k)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let steps: u64 = arg("--steps")
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10_000_000);
     let seed: u64 = arg("--seed").and_then(|s| s.parse().ok()).unwrap_or(1);
     let markdown = args.iter().any(|a| a == "--markdown");
     let types = all_types!(
         soak, f32, f64, I16F16, I15F17, I14F18, I13F19, I12F20, I11F21, I10F22, I9F23, I8F24,
         I7F25, I6F26, I5F27, I4F28, I3F29, I8F8, I7F9, I6F10, I5F11, I4F12, I3F13
     );
-    println!("| type | steps | sequences | worst recovery, s | worst recovery / bound | not recovered |");
-    println!("|---|---:|---:|---:|---:|---:|");
+    println!(
+        "| type | steps | sequences | worst recovery, s | worst / (3τ + 1 s) | worst / (1 s + 4.2τ + 4.2τ_lpf) | not recovered |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
     let mut bad = false;
     for (name, f) in types {
         match f(name, steps, seed) {
             Ok(t) => {
                 println!(
-                    "| {name} | {} | {} | {:.2} | {:.2} | {} |",
-                    t.steps, t.sequences, t.recover_worst_s, t.recover_max_over_bound, t.not_recovered
+                    "| {name} | {} | {} | {:.2} | {:.2} | {:.2} | {} |",
+                    t.steps,
+                    t.sequences,
+                    t.recover_worst_s,
+                    t.recover_max_over_aim,
+                    t.recover_max_over_bound,
+                    t.not_recovered
                 );
                 bad |= t.not_recovered > 0;
             }

@@ -93,7 +93,11 @@ impl<T: Scalar> Article<T> {
     /// The method with form `form`, the fallback threshold `rz_threshold` (unit-vector
     /// units, in `[0, 1)`: fall back to `Rgyro = Rest(n−1)` when `|RzEst(n−1)|`, or `|cos|` of
     /// an integrated angle, is below it) and the axis map `axis_map`.
-    pub const fn new(form: Form, rz_threshold: f64, axis_map: AxisMap) -> Result<Self, ConfigError> {
+    pub const fn new(
+        form: Form,
+        rz_threshold: f64,
+        axis_map: AxisMap,
+    ) -> Result<Self, ConfigError> {
         if !(rz_threshold.is_finite() && rz_threshold >= 0.0 && rz_threshold < 1.0) {
             return Err(ConfigError::RzThreshold);
         }

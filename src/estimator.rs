@@ -384,9 +384,14 @@ where
             Some(w) if self.mode.turns() || self.lowpass.turns() => Some(Turn::new(w, self.k.dt)),
             _ => None,
         };
-        let vote = self
-            .lowpass
-            .vote(self.rest, accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
+        let vote = self.lowpass.vote(
+            self.rest,
+            accel,
+            acc.map(|(u, _)| u),
+            usable,
+            turn.as_ref(),
+            &self.k,
+        );
         // The recovery clock runs while the accelerometer sample itself (not the filtered
         // vote, which may be stale) disagrees with Rest by more than 60° (cos 60° = 1/2).
         if let (Some((unit, _)), true) = (acc, usable) {

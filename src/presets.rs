@@ -26,8 +26,7 @@ pub type ArticleSeed<T> = Estimator<T, Article<T>>;
 pub type PlainRotation<T> = Estimator<T, Rotation<T>>;
 /// The rotation update with the gyro bias, the trapezoid rule and the accelerometer
 /// low-pass ([`Config::ROTATION`]).
-pub type Tuned<T> =
-    Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, (), AccelLowPass<T>>;
+pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, (), AccelLowPass<T>>;
 
 /// The article as written: form A, `wGyro = 10`, threshold 0.01.
 pub const fn article<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {

@@ -45,14 +45,20 @@ fn float_low_pass_recovers_from_overflow() {
     est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
     est.update([0.0, 0.0, 1.0], [1e20, 0.0, 0.0], dt);
     let n = steps_to_recover(&mut est, up, dt, 100_000);
-    assert!(n.is_some_and(|n| n < 1_000), "after a 1e20 rad/s sample: {n:?} steps");
+    assert!(
+        n.is_some_and(|n| n < 1_000),
+        "after a 1e20 rad/s sample: {n:?} steps"
+    );
     // Two accelerometer samples at ±f32::MAX.
     let mut est = Config::ROTATION.build::<f32>().unwrap();
     est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
     est.update([f32::MAX, 0.0, 0.0], [0.0; 3], dt);
     est.update([-f32::MAX, 0.0, 0.0], [0.0; 3], dt);
     let n = steps_to_recover(&mut est, up, dt, 100_000);
-    assert!(n.is_some_and(|n| n < 1_000), "after ±MAX samples: {n:?} steps");
+    assert!(
+        n.is_some_and(|n| n < 1_000),
+        "after ±MAX samples: {n:?} steps"
+    );
 }
 
 /// A sustained spin at 35 rad/s, 50 Hz, with the gate on so the low-pass only turns: its
@@ -96,7 +102,10 @@ fn rotation_turns_by_the_full_angle_without_accelerometer() {
         let r = est.rest();
         // dR/dt = −ω × R: R turns from +z toward +y.
         let turned = r[1].atan2(r[2]);
-        assert!((turned - 1.0).abs() < 1e-4, "w = {w}: turned {turned} rad of 1");
+        assert!(
+            (turned - 1.0).abs() < 1e-4,
+            "w = {w}: turned {turned} rad of 1"
+        );
     }
 }
 
@@ -197,7 +206,10 @@ fn article_mode_leaves_the_horizon() {
             ("I4F12", run::<I4F12>(w)),
             ("I6F10", run::<I6F10>(w)),
         ] {
-            assert!(n.is_some_and(|n| n <= limit), "w = {w}, {name}: {n:?} steps (limit {limit})");
+            assert!(
+                n.is_some_and(|n| n <= limit),
+                "w = {w}, {name}: {n:?} steps (limit {limit})"
+            );
         }
     }
 }
@@ -217,7 +229,10 @@ fn dead_band_at_rest_is_two_lsb() {
         est.set_state(q([a.sin(), 0.0, a.cos()]), [T::ZERO; 3]);
         let mut last = 0.0;
         for _ in 0..20_000 {
-            last = angle_deg(est.update(q([0.0, 0.0, 1.0]), [T::ZERO; 3], dt).rest, [0.0, 0.0, 1.0]);
+            last = angle_deg(
+                est.update(q([0.0, 0.0, 1.0]), [T::ZERO; 3], dt).rest,
+                [0.0, 0.0, 1.0],
+            );
         }
         (last, 2.0 * lsb_rad.to_degrees())
     }
@@ -225,14 +240,21 @@ fn dead_band_at_rest_is_two_lsb() {
         mode: ModeConfig::Rotation,
         ..Config::ARTICLE
     };
-    for (label, cfg) in [("article", Config::ARTICLE), ("rotation", rot), ("tuned", Config::ROTATION)] {
+    for (label, cfg) in [
+        ("article", Config::ARTICLE),
+        ("rotation", rot),
+        ("tuned", Config::ROTATION),
+    ] {
         for (name, (got, bound)) in [
             ("I16F16", run::<I16F16>(cfg, 2f64.powi(-16))),
             ("I4F12", run::<I4F12>(cfg, 2f64.powi(-12))),
             ("I5F11", run::<I5F11>(cfg, 2f64.powi(-11))),
             ("I6F10", run::<I6F10>(cfg, 2f64.powi(-10))),
         ] {
-            assert!(got <= bound, "{label} {name}: {got:.4}° left at rest (bound {bound:.4}°)");
+            assert!(
+                got <= bound,
+                "{label} {name}: {got:.4}° left at rest (bound {bound:.4}°)"
+            );
         }
     }
 }

@@ -135,7 +135,11 @@ macro_rules! fixed_scalar {
                 if c.shift >= <$wide>::BITS - 1 {
                     return Self::ZERO; // |p| < 2^(2·BITS−2) ≤ 2^(shift−1): rounds to 0
                 }
-                let half = if c.shift > 0 { (1 as $wide) << (c.shift - 1) } else { 0 };
+                let half = if c.shift > 0 {
+                    (1 as $wide) << (c.shift - 1)
+                } else {
+                    0
+                };
                 Self::from_bits(sat::<$bits, $wide>((p + half) >> c.shift))
             }
             #[inline]

@@ -122,5 +122,13 @@ fn sincos(x: f64) -> (f64, f64) {
     libm::sincos(x)
 }
 
-float_scalar!(f32, u32, Format::F32, libm::atan2f, sincosf, libm::sqrtf, f32);
+float_scalar!(
+    f32,
+    u32,
+    Format::F32,
+    libm::atan2f,
+    sincosf,
+    libm::sqrtf,
+    f32
+);
 float_scalar!(f64, u64, Format::F64, libm::atan2, sincos, libm::sqrt, f64);

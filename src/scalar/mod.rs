@@ -28,8 +28,8 @@ mod consts;
 mod fixed_impl;
 mod float_impl;
 
-pub use consts::{Coef, CountCoef, Value};
 pub(crate) use consts::pow2;
+pub use consts::{Coef, CountCoef, Value};
 
 mod sealed {
     pub trait Sealed {}
