@@ -255,7 +255,14 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
                 t.recover_max_over_bound = t.recover_max_over_bound.max(s / bound_s);
                 t.recover_max_over_aim = t.recover_max_over_aim.max(s / (3.0 * tau + 1.0));
             }
-            None => t.not_recovered += 1,
+            None => {
+                t.not_recovered += 1;
+                let r = est.rest().map(|c| c.to_f64());
+                eprintln!(
+                    "{name}: not recovered: {cfg:?} at {hz} Hz, class {class}, up {up:?}, Rest {r:?}, bias {:?}",
+                    est.gyro_bias().map(|c| c.to_f64())
+                );
+            }
         }
     }
     Ok(t)

@@ -563,14 +563,6 @@ pub(crate) struct UnitAcc<T: Scalar> {
 /// the error below `2^−10`, within the limit of every format.
 const MAX_EXTRA_NEWTON_STEPS: u32 = 3;
 
-/// `−1/2` as a coefficient (the Newton step).
-const fn minus_half<T: Scalar>() -> Coef<T> {
-    match Coef::from_f64(-0.5) {
-        Some(c) => c,
-        None => Coef::ZERO, // unreachable: −0.5 fits every coefficient
-    }
-}
-
 impl<T: Scalar> UnitAcc<T> {
     pub(crate) const fn new() -> Self {
         let newton_limit = match T::FORMAT {
@@ -610,29 +602,33 @@ impl<T: Scalar> UnitAcc<T> {
     #[inline]
     pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
         let mut now = acc.map(T::from_acc);
-        let mut len_err = dot(now, now).sub_s(T::ONE);
+        let len_err = dot(now, now).sub_s(T::ONE);
         match self.newton_limit {
             Some(limit) if len_err.abs_s() <= T::ONE.half() => {
-                let half = minus_half::<T>();
                 // Steps until the error is within the limit (at most three from 1/2), then
-                // the two that bring it below an LSB.
+                // the two that bring it below an LSB. The length error and the step are
+                // formed in the accumulator's precision: rounded to the format, their
+                // quantization would push the vector sideways by more than a small
+                // correction moves it, and hold it in a dead band.
+                let mut coarse = len_err;
                 let mut extra = 0;
                 let mut last = 0;
                 while last < 2 {
-                    if len_err.abs_s() > limit.get() && extra < MAX_EXTRA_NEWTON_STEPS {
+                    if coarse.abs_s() > limit.get() && extra < MAX_EXTRA_NEWTON_STEPS {
                         extra += 1;
                     } else {
                         last += 1;
                     }
+                    let e = T::len_err(now);
                     let [c0, c1, c2] = acc;
                     let [n0, n1, n2] = now;
                     acc = [
-                        T::acc_mul_coef(c0, n0.mul_s(len_err), half),
-                        T::acc_mul_coef(c1, n1.mul_s(len_err), half),
-                        T::acc_mul_coef(c2, n2.mul_s(len_err), half),
+                        T::newton(c0, n0, e),
+                        T::newton(c1, n1, e),
+                        T::newton(c2, n2, e),
                     ];
                     now = acc.map(T::from_acc);
-                    len_err = dot(now, now).sub_s(T::ONE);
+                    coarse = dot(now, now).sub_s(T::ONE);
                 }
                 self.acc = acc;
                 now

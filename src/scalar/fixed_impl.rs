@@ -168,6 +168,21 @@ macro_rules! fixed_scalar {
                 (self.to_bits() as $wide) << <$bits>::BITS
             }
             #[inline]
+            fn len_err(v: [Self; 3]) -> Self::Acc {
+                // Σ x² is exact in the wide type (|x| < 1.23 for the lengths allowed, so
+                // each square is below 2^(2F+1)); minus 1, then to the accumulator's
+                // units 2^−(F+BITS): |e| ≤ 1/2 holds it with room.
+                let [x, y, z] = v.map(|c| c.to_bits() as $wide);
+                let e = x * x + y * y + z * z - ((1 as $wide) << (2 * F::U32));
+                e << (<$bits>::BITS - F::U32)
+            }
+            #[inline]
+            fn newton(a: Self::Acc, x: Self, e: Self::Acc) -> Self::Acc {
+                // x·e/2 in accumulator units: (e · x) >> (F + 1), formed without
+                // overflow from e's high and low halves (|e| ≤ 2^(F+BITS−1)).
+                a.saturating_sub(wide_mul_shift(e, x.to_bits(), F::U32 + 1))
+            }
+            #[inline]
             fn from_acc(a: Self::Acc) -> Self {
                 // The high half, rounded: always within the backing type.
                 let r = a.saturating_add(1 << (<$bits>::BITS - 1)) >> <$bits>::BITS;
@@ -221,6 +236,37 @@ where
             }
         }
     }
+}
+
+/// `(e · x) >> s` for a wide `e` and a narrow `x`, without a multiply wider than the wide
+/// type: `e = hi·2^BITS + lo`, so `e·x = hi·x·2^BITS + lo·x`; `s` ≤ BITS.
+trait WideMulShift: Sized {
+    type Narrow;
+    fn wide_mul_shift(self, x: Self::Narrow, s: u32) -> Self;
+}
+impl WideMulShift for i32 {
+    type Narrow = i16;
+    #[inline]
+    fn wide_mul_shift(self, x: i16, s: u32) -> i32 {
+        // (e·x) >> 16 by two 16×16 products, then back up by 16 − s.
+        crate::qmath::mul::mul_i32_i16_hi(self, x) << (16 - s.min(16))
+    }
+}
+impl WideMulShift for i64 {
+    type Narrow = i32;
+    #[inline]
+    fn wide_mul_shift(self, x: i32, s: u32) -> i64 {
+        let hi = self >> 32;
+        let lo = self & 0xffff_ffff;
+        // |hi| < 2^30 and |x| < 2^31: hi·x < 2^61; lo·x < 2^63.
+        let p_hi = hi * x as i64;
+        let p_lo = (lo * x as i64) >> 32;
+        (p_hi + p_lo) << (32 - s.min(32))
+    }
+}
+#[inline]
+fn wide_mul_shift<W: WideMulShift>(e: W, x: W::Narrow, s: u32) -> W {
+    e.wide_mul_shift(x, s)
 }
 
 /// Integer bounds for saturation.

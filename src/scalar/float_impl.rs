@@ -111,6 +111,14 @@ macro_rules! float_scalar {
             fn from_acc(a: Self::Acc) -> Self {
                 a
             }
+            #[inline]
+            fn len_err(v: [Self; 3]) -> Self::Acc {
+                v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - 1.0
+            }
+            #[inline]
+            fn newton(a: Self::Acc, x: Self, e: Self::Acc) -> Self::Acc {
+                a - 0.5 * x * e
+            }
         }
     };
 }

@@ -118,4 +118,10 @@ pub trait Scalar:
     fn to_acc(self) -> Self::Acc;
     /// The accumulator rounded to nearest, saturating.
     fn from_acc(a: Self::Acc) -> Self;
+    /// `|v|² − 1` in the accumulator's precision (exact for fixed point), for a vector
+    /// whose length is within `√(3/2)` of 1.
+    fn len_err(v: [Self; 3]) -> Self::Acc;
+    /// One Newton step of a component toward unit length: `a − x·e/2`, with `x` the rounded
+    /// component and `e` from [`Scalar::len_err`], in the accumulator's precision.
+    fn newton(a: Self::Acc, x: Self, e: Self::Acc) -> Self::Acc;
 }
