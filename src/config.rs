@@ -8,7 +8,10 @@ use crate::error::ConfigError;
 use crate::estimator::{Estimator, Mode, StepCoefs, Turn, Weight};
 use crate::rotation::Rotation;
 use crate::scalar::Scalar;
-use crate::stages::{AccelGate, AccelLowPass, BiasEstimator, GyroBias, Trapezoid};
+use crate::stages::{
+    AccelGate, AccelLowPass, AccelRejection, BiasEstimator, BiasTracker, BiasTracking, GyroBias,
+    GyroStage, RangeCheck, Rejection, SensorRange, Trapezoid,
+};
 
 /// The mode and its own settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,6 +54,14 @@ pub struct Config {
     /// Low-pass the accelerometer with this time constant, s, in the gyro-turned frame
     /// ([`AccelLowPass`]).
     pub accel_lpf_s: Option<f64>,
+    /// Track the gyro bias at rest (gyro alone) and in motion ([`BiasTracker`]; instead of
+    /// `gyro_bias`: both at once is [`ConfigError::BiasTracking`]).
+    pub bias_tracking: Option<BiasTracking>,
+    /// Reject accelerometer samples that disagree with the gyro, with recovery
+    /// ([`AccelRejection`]).
+    pub rejection: Option<Rejection>,
+    /// The sensors' full scales, for the over-range flags ([`RangeCheck`]).
+    pub sensor_range: Option<SensorRange>,
 }
 
 impl Config {
@@ -63,6 +74,9 @@ impl Config {
         gyro_bias: None,
         accel_gate_g: None,
         accel_lpf_s: None,
+        bias_tracking: None,
+        rejection: None,
+        sensor_range: None,
     };
 
     /// The rotation mode with the settings tuned on the five BROAD trials
@@ -75,6 +89,20 @@ impl Config {
         gyro_bias: Some(GyroBias::DEFAULT),
         accel_gate_g: None,
         accel_lpf_s: Some(1.5),
+        bias_tracking: None,
+        rejection: None,
+        sensor_range: None,
+    };
+
+    /// The recommended settings ([`crate::presets::recommended`]): [`Config::ROTATION`] with
+    /// the bias tracked at rest and in motion ([`BiasTracking::DEFAULT`]) instead of the
+    /// start-up calibration, and the range check ([`SensorRange::DEFAULT`]: ±16 g,
+    /// ±2000 deg/s).
+    pub const RECOMMENDED: Config = Config {
+        gyro_bias: None,
+        bias_tracking: Some(BiasTracking::DEFAULT),
+        sensor_range: Some(SensorRange::DEFAULT),
+        ..Config::ROTATION
     };
 
     /// [`Config::ROTATION`].
@@ -95,9 +123,28 @@ impl Config {
             },
             ModeConfig::Rotation => AnyMode::Rotation(Rotation::new()),
         };
-        let bias = match self.gyro_bias {
-            Some(b) => match BiasEstimator::new(b) {
-                Ok(b) => Some(b),
+        let bias = match (self.gyro_bias, self.bias_tracking) {
+            (Some(_), Some(_)) => return Err(ConfigError::BiasTracking),
+            (Some(b), None) => match BiasEstimator::new(b) {
+                Ok(b) => Some(AnyBias::Rest(b)),
+                Err(e) => return Err(e),
+            },
+            (None, Some(b)) => match BiasTracker::new(b) {
+                Ok(b) => Some(AnyBias::Tracking(b)),
+                Err(e) => return Err(e),
+            },
+            (None, None) => None,
+        };
+        let rejection = match self.rejection {
+            Some(r) => match AccelRejection::new(r) {
+                Ok(r) => Some(r),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
+        let range = match self.sensor_range {
+            Some(r) => match RangeCheck::new(r) {
+                Ok(r) => Some(r),
                 Err(e) => return Err(e),
             },
             None => None,
@@ -125,7 +172,7 @@ impl Config {
             Ok(e) => Ok(e
                 .with_bias(bias)
                 .with_integration(integration)
-                .with_gate(gate)
+                .with_gate((gate, (rejection, range)))
                 .with_lowpass(lowpass)),
             Err(e) => Err(e),
         }
@@ -143,11 +190,72 @@ impl Default for Config {
 pub type DynEstimator<T> = Estimator<
     T,
     AnyMode<T>,
-    Option<BiasEstimator<T>>,
+    Option<AnyBias<T>>,
     Option<Trapezoid<T>>,
-    Option<AccelGate<T>>,
+    DynGate<T>,
     Option<AccelLowPass<T>>,
 >;
+
+/// The gates of a [`DynEstimator`]: the magnitude gate, the rejection with recovery and the
+/// range check, each chosen at run time.
+pub type DynGate<T> = (
+    Option<AccelGate<T>>,
+    (Option<AccelRejection<T>>, Option<RangeCheck<T>>),
+);
+
+/// A bias stage chosen at run time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyBias<T: Scalar> {
+    /// Start-up calibration and online update at rest ([`BiasEstimator`]).
+    Rest(BiasEstimator<T>),
+    /// Rest on the gyro alone and correction in motion ([`BiasTracker`]).
+    Tracking(BiasTracker<T>),
+}
+
+impl<T: Scalar> GyroStage<T> for AnyBias<T> {
+    fn retime(&mut self, k: &StepCoefs<T>) {
+        match self {
+            AnyBias::Rest(b) => b.retime(k),
+            AnyBias::Tracking(b) => b.retime(k),
+        }
+    }
+    fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
+        match self {
+            AnyBias::Rest(b) => b.correct(gyro, accel, k),
+            AnyBias::Tracking(b) => b.correct(gyro, accel, k),
+        }
+    }
+    fn bias(&self) -> [T; 3] {
+        match self {
+            AnyBias::Rest(b) => b.bias(),
+            AnyBias::Tracking(b) => b.bias(),
+        }
+    }
+    fn set_bias(&mut self, bias: [T; 3]) {
+        match self {
+            AnyBias::Rest(b) => b.set_bias(bias),
+            AnyBias::Tracking(b) => b.set_bias(bias),
+        }
+    }
+    fn reset(&mut self) {
+        match self {
+            AnyBias::Rest(b) => b.reset(),
+            AnyBias::Tracking(b) => b.reset(),
+        }
+    }
+    fn feedback(&mut self, rest: [T; 3], vote: [T; 3], k: &StepCoefs<T>) {
+        match self {
+            AnyBias::Rest(b) => b.feedback(rest, vote, k),
+            AnyBias::Tracking(b) => b.feedback(rest, vote, k),
+        }
+    }
+    fn calibrated(&self) -> bool {
+        match self {
+            AnyBias::Rest(b) => b.calibrated(),
+            AnyBias::Tracking(b) => b.calibrated(),
+        }
+    }
+}
 
 /// A mode chosen at run time.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -32,6 +32,11 @@ pub enum ConfigError {
     /// The sensitivity (V per unit, counts per unit) or the output factor is zero,
     /// negative or not finite.
     Sensitivity,
+    /// A bias-tracking setting is out of its range (see
+    /// [`BiasTracking`](crate::stages::BiasTracking)), or two bias stages are chosen at once.
+    BiasTracking,
+    /// A sensor full scale is not finite and > 0.
+    SensorRange,
     /// The constants are finite but do not fit the numeric type.
     NotRepresentable,
 }
@@ -51,6 +56,10 @@ impl ConfigError {
             ConfigError::Vref => "ADC reference voltage must be finite and > 0",
             ConfigError::ZeroLevel => "zero level must be finite and within the ADC range",
             ConfigError::Sensitivity => "sensitivity and output factor must be finite and > 0",
+            ConfigError::BiasTracking => {
+                "bias-tracking settings must be finite and > 0 (rest time >= 0), one bias stage"
+            }
+            ConfigError::SensorRange => "sensor full scales must be finite and > 0",
             ConfigError::NotRepresentable => "constants do not fit the numeric type",
         }
     }

@@ -30,7 +30,7 @@
 
 use crate::error::ConfigError;
 use crate::scalar::{Coef, Format, Scalar, Value};
-use crate::stages::{AccelFilter, Gate, GyroStage, Integration};
+use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
 
 /// How much the gyro is trusted over the accelerometer.
@@ -153,8 +153,9 @@ pub struct Output<T> {
     /// The accelerometer sample was zero, NaN or infinite and was not used
     /// (this step used the gyro alone; before initialization, nothing changed).
     pub accel_rejected: bool,
-    /// The accelerometer sample was valid but gated out (`||Racc| − 1|` above
-    /// the gate): this step used the gyro alone.
+    /// The accelerometer sample was valid but gated out by the gate stage (`||Racc| − 1|`
+    /// above the gate, a disagreement with the gyro, or over range): this step used the
+    /// gyro alone.
     pub accel_gated: bool,
     /// A gyro rate was NaN or infinite; `Rgyro = Rest(n−1)` was used instead.
     pub gyro_rejected: bool,
@@ -164,6 +165,22 @@ pub struct Output<T> {
     /// [`RECOVERY_ANGLE_DEG`] for [`RECOVERY_S`]: `Rest` was set to the vote (a state the
     /// weighted average cannot leave, such as the antipode, cannot last).
     pub recovered: bool,
+    /// An accelerometer component reached the full scale of a range stage
+    /// ([`RangeCheck`](crate::stages::RangeCheck)): the reading is clipped, and the sample
+    /// was not used. Always `false` without a range stage.
+    pub accel_over_range: bool,
+    /// A gyro component reached the full scale of a range stage (or the largest value the
+    /// numeric type holds): the rate is clipped, and `Rest` turned by less than the sensor
+    /// did. Always `false` without a range stage.
+    pub gyro_over_range: bool,
+    /// The bias stage has calibrated the gyro bias (its own rule: see
+    /// [`BiasEstimator`](crate::BiasEstimator), [`BiasTracker`](crate::stages::BiasTracker)).
+    /// Always `false` without a bias stage: the rates are used as given.
+    pub bias_calibrated: bool,
+    /// The acceleration gate is in recovery ([`AccelRejection`](crate::stages::AccelRejection)):
+    /// it had rejected the accelerometer for its recovery period, and now lets every sample in
+    /// until they agree with the gyro again.
+    pub accel_recovering: bool,
 }
 
 /// The disagreement between the accelerometer's vote and `Rest` beyond which the recovery
@@ -348,13 +365,20 @@ where
             gyro_rejected: !gyro_ok,
             initialized: self.initialized,
             recovered: false,
+            accel_over_range: false,
+            gyro_over_range: false,
+            bias_calibrated: false,
+            accel_recovering: false,
         };
+        [out.accel_over_range, out.gyro_over_range] = self.gate.over_range(accel, gyro);
         self.retime(dt);
         let gyro = if gyro_ok {
-            self.bias.correct(gyro, acc.map(|(_, n)| n), &self.k)
+            self.bias
+                .correct(gyro, acc.map(|(_, n)| (accel, n)), &self.k)
         } else {
             gyro
         };
+        out.bias_calibrated = self.bias.calibrated();
 
         if !self.initialized {
             if let Some((unit, _)) = acc {
@@ -375,7 +399,18 @@ where
             None
         };
         let gated = match acc {
-            Some((_, n)) => self.gate.rejects(n),
+            Some((unit, n)) => {
+                let v = self.gate.screen(&Screen {
+                    accel,
+                    unit,
+                    accel_norm: n,
+                    rest: self.rest,
+                    rates,
+                    k: &self.k,
+                });
+                out.accel_recovering = v.recovering;
+                v.rejected
+            }
             None => false,
         };
         out.accel_gated = gated;
@@ -384,9 +419,14 @@ where
             Some(w) if self.mode.turns() || self.lowpass.turns() => Some(Turn::new(w, self.k.dt)),
             _ => None,
         };
-        let vote = self
-            .lowpass
-            .vote(self.rest, accel, acc.map(|(u, _)| u), usable, turn.as_ref(), &self.k);
+        let vote = self.lowpass.vote(
+            self.rest,
+            accel,
+            acc.map(|(u, _)| u),
+            usable,
+            turn.as_ref(),
+            &self.k,
+        );
         if let Some(v) = vote {
             // cos 60° = 1/2.
             if dot(v, self.rest) < T::ONE.half() {
@@ -406,6 +446,9 @@ where
         out.fallback = self
             .mode
             .step(&mut self.rest, rates, turn.as_ref(), vote, &self.k);
+        if let Some(v) = vote {
+            self.bias.feedback(self.rest, v, &self.k);
+        }
         out.rest = self.rest;
         out
     }
@@ -436,6 +479,7 @@ where
         self.disagree_q16 = 0;
         self.mode.reset(self.rest);
         self.bias.reset();
+        self.gate.reset();
         self.integration.reset([T::ZERO; 3]);
         self.lowpass.reset(self.rest);
     }

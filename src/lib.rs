@@ -12,8 +12,9 @@
 //! * [`estimator`]: the shared kernel ([`Estimator`], [`Weight`], [`Output`]).
 //! * [`article`]: the article's mode ([`Article`], form A or B).
 //! * [`rotation`]: beyond the article, a trig-free rotation update ([`Rotation`]).
-//! * [`stages`]: optional stages, zero-sized when off: gyro bias, trapezoid rule,
-//!   acceleration gate, accelerometer low-pass.
+//! * [`stages`]: optional stages, zero-sized when off: gyro bias (at rest, or tracked at
+//!   rest and in motion), trapezoid rule, acceleration gate (on `|Racc|`, or rejection
+//!   against the gyro with recovery), range check, accelerometer low-pass.
 //! * [`presets`]: the named configurations; [`config`]: settings chosen at run time.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
 //!
@@ -57,12 +58,15 @@ pub mod time;
 pub mod units;
 
 pub use article::{Article, AxisMap, Form, GyroChannel};
-pub use config::{AnyMode, Config, DynEstimator, ModeConfig};
+pub use config::{AnyBias, AnyMode, Config, DynEstimator, DynGate, ModeConfig};
 pub use error::{ConfigError, ReadingError};
 pub use estimator::{Estimator, Mode, Output, TiltFilter, Weight};
 pub use rotation::Rotation;
 pub use scalar::{Coef, Scalar, Value};
-pub use stages::{AccelGate, AccelLowPass, BiasEstimator, GyroBias, Trapezoid};
+pub use stages::{
+    AccelGate, AccelLowPass, AccelRejection, BiasEstimator, BiasTracker, BiasTracking, GyroBias,
+    RangeCheck, Rejection, SensorRange, Trapezoid,
+};
 pub use time::{TickClock, TimeStep};
 
 /// The README's examples, compiled and run as doctests.

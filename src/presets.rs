@@ -18,7 +18,10 @@ use crate::error::ConfigError;
 use crate::estimator::{Estimator, TiltFilter, Weight};
 use crate::rotation::Rotation;
 use crate::scalar::Scalar;
-use crate::stages::{AccelLowPass, BiasEstimator, GyroBias, Trapezoid};
+use crate::stages::{
+    AccelLowPass, BiasEstimator, BiasTracker, BiasTracking, GyroBias, RangeCheck, SensorRange,
+    Trapezoid,
+};
 
 /// The article's method (either form) with no stage.
 pub type ArticleSeed<T> = Estimator<T, Article<T>>;
@@ -26,8 +29,13 @@ pub type ArticleSeed<T> = Estimator<T, Article<T>>;
 pub type PlainRotation<T> = Estimator<T, Rotation<T>>;
 /// The rotation update with the gyro bias, the trapezoid rule and the accelerometer
 /// low-pass ([`Config::ROTATION`]).
-pub type Tuned<T> =
-    Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, (), AccelLowPass<T>>;
+pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, (), AccelLowPass<T>>;
+
+/// The recommended estimator: the rotation update with the bias tracked at rest and in
+/// motion, the trapezoid rule, the range check and the accelerometer low-pass
+/// ([`Config::RECOMMENDED`]).
+pub type Recommended<T> =
+    Estimator<T, Rotation<T>, BiasTracker<T>, Trapezoid<T>, RangeCheck<T>, AccelLowPass<T>>;
 
 /// The article as written: form A, `wGyro = 10`, threshold 0.01.
 pub const fn article<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {
@@ -69,6 +77,36 @@ pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
         .with_lowpass(lowpass))
 }
 
+/// The recommended preset, for a device that may start in motion and for readings that may
+/// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 1 s`, low-pass 1.5 s,
+/// trapezoid rule) with the gyro bias tracked at rest (gyro and accelerometer steadiness) and
+/// in motion ([`BiasTracking::DEFAULT`]), and the range check for ±16 g and ±2000 deg/s
+/// ([`SensorRange::DEFAULT`]): `Output` flags over-range readings and whether the bias is
+/// calibrated. Results on the BROAD trials and the scenario suite: docs/BEYOND.md.
+pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
+    let est = match Estimator::new(Rotation::new(), Weight::TimeConstant(1.0)) {
+        Ok(e) => e,
+        Err(e) => return Err(e),
+    };
+    let bias = match BiasTracker::new(BiasTracking::DEFAULT) {
+        Ok(b) => b,
+        Err(e) => return Err(e),
+    };
+    let range = match RangeCheck::new(SensorRange::DEFAULT) {
+        Ok(r) => r,
+        Err(e) => return Err(e),
+    };
+    let lowpass = match AccelLowPass::new(1.5) {
+        Ok(l) => l,
+        Err(e) => return Err(e),
+    };
+    Ok(est
+        .with_bias(bias)
+        .with_integration(Trapezoid::new())
+        .with_gate(range)
+        .with_lowpass(lowpass))
+}
+
 /// The presets, for code that runs each of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Preset {
@@ -80,6 +118,8 @@ pub enum Preset {
     Rotation,
     /// [`tuned`].
     Tuned,
+    /// [`recommended`].
+    Recommended,
 }
 
 /// Host or harness code that runs an estimator of any preset's type.
@@ -92,11 +132,12 @@ pub trait Visitor<T: Scalar> {
 
 impl Preset {
     /// Every preset, in the order of the reports.
-    pub const ALL: [Preset; 4] = [
+    pub const ALL: [Preset; 5] = [
         Preset::Article,
         Preset::ArticleCotSec,
         Preset::Rotation,
         Preset::Tuned,
+        Preset::Recommended,
     ];
 
     /// The name used in reports and in the cost harness's tables.
@@ -106,6 +147,7 @@ impl Preset {
             Preset::ArticleCotSec => "article CotSec",
             Preset::Rotation => "rotation",
             Preset::Tuned => "Config::rotation()",
+            Preset::Recommended => "recommended",
         }
     }
 
@@ -127,6 +169,7 @@ impl Preset {
                 ..Config::ARTICLE
             },
             Preset::Tuned => Config::ROTATION,
+            Preset::Recommended => Config::RECOMMENDED,
         }
     }
 
@@ -138,6 +181,7 @@ impl Preset {
             Preset::ArticleCotSec => v.visit(self, article_cot_sec::<T>()?),
             Preset::Rotation => v.visit(self, rotation::<T>()?),
             Preset::Tuned => v.visit(self, tuned::<T>()?),
+            Preset::Recommended => v.visit(self, recommended::<T>()?),
         })
     }
 }

@@ -42,7 +42,7 @@ impl Default for GyroBias {
 }
 
 /// Seconds as unsigned Q16.16 (time counters), saturating.
-const fn q16(seconds: f64) -> u32 {
+pub(crate) const fn q16(seconds: f64) -> u32 {
     let x = seconds * 65536.0;
     if x >= u32::MAX as f64 {
         u32::MAX
@@ -52,6 +52,11 @@ const fn q16(seconds: f64) -> u32 {
 }
 
 /// The gyro-bias stage: its settings as coefficients, and the estimate.
+///
+/// Calibrated ([`GyroStage::calibrated`], `Output::bias_calibrated`) once the start-up
+/// calibration has updated the bias, the device still, for three quarters of `startup_s`
+/// (three of its time constants), or the online update has run for three of its time
+/// constants; a reset forgets it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BiasEstimator<T: Scalar> {
     still_rate: Value<T>,
@@ -67,6 +72,11 @@ pub struct BiasEstimator<T: Scalar> {
     bias: [T::Acc; 3],
     elapsed_q16: u32,
     still_q16: u32,
+    /// Time the start-up and the online updates have run, and what calibrates, Q16.16 s.
+    startup_done_q16: u32,
+    online_done_q16: u32,
+    startup_needed_q16: u32,
+    online_needed_q16: u32,
 }
 
 impl<T: Scalar> BiasEstimator<T> {
@@ -121,6 +131,17 @@ impl<T: Scalar> BiasEstimator<T> {
                 bias: [T::ACC_ZERO; 3],
                 elapsed_q16: 0,
                 still_q16: 0,
+                startup_done_q16: 0,
+                online_done_q16: 0,
+                startup_needed_q16: if s.startup_s > 0.0 {
+                    q16(0.75 * s.startup_s)
+                } else {
+                    u32::MAX
+                },
+                online_needed_q16: match s.online_tau_s {
+                    Some(t) => q16(3.0 * t),
+                    None => u32::MAX,
+                },
             }),
             _ => Err(ConfigError::NotRepresentable),
         }
@@ -136,15 +157,15 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
         };
     }
 
-    fn correct(&mut self, gyro: [T; 3], accel_norm: Option<T>, k: &StepCoefs<T>) -> [T; 3] {
+    fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
         let dev = sub3(gyro, self.bias());
         let lim = self.still_rate.get();
         let [d0, d1, d2] = dev;
         let still = d0.abs_s() < lim
             && d1.abs_s() < lim
             && d2.abs_s() < lim
-            && match accel_norm {
-                Some(n) => n.sub_s(T::ONE).abs_s() < self.still_accel.get(),
+            && match accel {
+                Some((_, n)) => n.sub_s(T::ONE).abs_s() < self.still_accel.get(),
                 None => false,
             };
         self.still_q16 = if still {
@@ -162,6 +183,11 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
             None
         };
         if let (Some(c), true) = (step, still) {
+            if in_startup {
+                self.startup_done_q16 = self.startup_done_q16.saturating_add(k.dt_q16);
+            } else {
+                self.online_done_q16 = self.online_done_q16.saturating_add(k.dt_q16);
+            }
             let [b0, b1, b2] = self.bias;
             self.bias = [
                 T::acc_mul_coef(b0, d0, c),
@@ -184,5 +210,12 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
         self.bias = [T::ACC_ZERO; 3];
         self.elapsed_q16 = 0;
         self.still_q16 = 0;
+        self.startup_done_q16 = 0;
+        self.online_done_q16 = 0;
+    }
+
+    fn calibrated(&self) -> bool {
+        self.startup_done_q16 >= self.startup_needed_q16
+            || self.online_done_q16 >= self.online_needed_q16
     }
 }

@@ -6,15 +6,27 @@
 //! * [`Integration`]: the integration rule ([`Trapezoid`]);
 //! * [`Gate`]: acceleration gating ([`AccelGate`]);
 //! * [`AccelFilter`]: the accelerometer low-pass in the gyro-turned frame ([`AccelLowPass`]).
+//!
+//! Beyond those, for the field: [`BiasTracker`] (a [`GyroStage`]: the bias from a rest
+//! detector on the gyro alone and, in motion, from the accelerometer's disagreement),
+//! [`AccelRejection`] (a [`Gate`]: the accelerometer against the gyro-predicted gravity, with
+//! recovery) and [`RangeCheck`] (a [`Gate`]: the sensors' full scales, for the over-range
+//! flags). Two gates combine as a pair `(G1, G2)`.
 
 mod bias;
 mod gate;
 mod lowpass;
+mod range;
+mod rejection;
+mod tracking;
 mod trapezoid;
 
 pub use bias::{BiasEstimator, GyroBias};
 pub use gate::AccelGate;
 pub use lowpass::AccelLowPass;
+pub use range::{RangeCheck, SensorRange};
+pub use rejection::{AccelRejection, Rejection};
+pub use tracking::{BiasTracker, BiasTracking};
 pub use trapezoid::Trapezoid;
 
 use crate::estimator::{StepCoefs, Turn};
@@ -25,14 +37,25 @@ pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     /// Follows a new time step.
     fn retime(&mut self, k: &StepCoefs<T>);
     /// Tracks the bias on a finite reading `gyro` (rad/s) and returns it corrected;
-    /// `accel_norm` is `|Racc|`, g, when the accelerometer sample was valid.
-    fn correct(&mut self, gyro: [T; 3], accel_norm: Option<T>, k: &StepCoefs<T>) -> [T; 3];
+    /// `accel` is `(Racc, |Racc|)`, g, when the accelerometer sample was valid.
+    fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3];
     /// The bias estimate, rad/s.
     fn bias(&self) -> [T; 3];
     /// Sets the bias estimate, rad/s.
     fn set_bias(&mut self, bias: [T; 3]);
     /// Forgets the estimate and restarts the start-up calibration.
     fn reset(&mut self);
+    /// After the step: `rest` is `Rest(n)` and `vote` the accelerometer's vote of the step
+    /// (unit vectors, sensor frame), for a stage that corrects the bias in motion.
+    #[inline(always)]
+    fn feedback(&mut self, rest: [T; 3], vote: [T; 3], k: &StepCoefs<T>) {
+        let _ = (rest, vote, k);
+    }
+    /// Whether the bias estimate is calibrated (see each stage; `false` without a stage).
+    #[inline(always)]
+    fn calibrated(&self) -> bool {
+        false
+    }
 }
 
 /// How the rates of a step are formed from the readings.
@@ -43,10 +66,79 @@ pub trait Integration<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     fn reset(&mut self, gyro: [T; 3]);
 }
 
+/// What a gate sees of one step (after initialization, for a valid accelerometer sample).
+#[derive(Clone, Copy, Debug)]
+pub struct Screen<'a, T: Scalar> {
+    /// `Racc(n)`, g.
+    pub accel: [T; 3],
+    /// `Racc(n)/|Racc(n)|`.
+    pub unit: [T; 3],
+    /// `|Racc(n)|`, g.
+    pub accel_norm: T,
+    /// `Rest(n−1)`, a unit vector.
+    pub rest: [T; 3],
+    /// The rates integrated over this step, rad/s (`None`: the gyro reading was rejected).
+    pub rates: Option<[T; 3]>,
+    /// The coefficients of the step.
+    pub k: &'a StepCoefs<T>,
+}
+
+/// A gate's decision for one step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Verdict {
+    /// Leave the accelerometer sample out of this step.
+    pub rejected: bool,
+    /// The gate is in recovery: it lets the accelerometer in although it disagrees.
+    pub recovering: bool,
+}
+
 /// Whether a valid accelerometer sample is used in this step.
 pub trait Gate<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     /// `true` to leave out a sample of magnitude `accel_norm`, g.
     fn rejects(&self, accel_norm: T) -> bool;
+    /// The decision of one step (the default: [`Gate::rejects`] on `|Racc|`).
+    #[inline(always)]
+    fn screen(&mut self, s: &Screen<'_, T>) -> Verdict {
+        Verdict {
+            rejected: self.rejects(s.accel_norm),
+            recovering: false,
+        }
+    }
+    /// `[accelerometer, gyro]` over range: the raw readings `accel` (g) and `gyro` (rad/s)
+    /// reach a full scale (the default: never).
+    #[inline(always)]
+    fn over_range(&self, accel: [T; 3], gyro: [T; 3]) -> [bool; 2] {
+        let _ = (accel, gyro);
+        [false, false]
+    }
+    /// Forgets the gate's state (recovery clocks).
+    #[inline(always)]
+    fn reset(&mut self) {}
+}
+
+/// Two gates: a sample is rejected when either rejects it; the flags of both are reported.
+impl<T: Scalar, A: Gate<T>, B: Gate<T>> Gate<T> for (A, B) {
+    fn rejects(&self, accel_norm: T) -> bool {
+        self.0.rejects(accel_norm) || self.1.rejects(accel_norm)
+    }
+    fn screen(&mut self, s: &Screen<'_, T>) -> Verdict {
+        let (a, b) = (self.0.screen(s), self.1.screen(s));
+        Verdict {
+            rejected: a.rejected || b.rejected,
+            recovering: a.recovering || b.recovering,
+        }
+    }
+    fn over_range(&self, accel: [T; 3], gyro: [T; 3]) -> [bool; 2] {
+        let ([a0, a1], [b0, b1]) = (
+            self.0.over_range(accel, gyro),
+            self.1.over_range(accel, gyro),
+        );
+        [a0 || b0, a1 || b1]
+    }
+    fn reset(&mut self) {
+        self.0.reset();
+        self.1.reset();
+    }
 }
 
 /// The accelerometer's vote: the sample itself, or a filtered direction.
@@ -75,7 +167,7 @@ impl<T: Scalar> GyroStage<T> for () {
     #[inline(always)]
     fn retime(&mut self, _: &StepCoefs<T>) {}
     #[inline(always)]
-    fn correct(&mut self, gyro: [T; 3], _: Option<T>, _: &StepCoefs<T>) -> [T; 3] {
+    fn correct(&mut self, gyro: [T; 3], _: Option<([T; 3], T)>, _: &StepCoefs<T>) -> [T; 3] {
         gyro
     }
     fn bias(&self) -> [T; 3] {
@@ -130,9 +222,9 @@ impl<T: Scalar, S: GyroStage<T>> GyroStage<T> for Option<S> {
             s.retime(k);
         }
     }
-    fn correct(&mut self, gyro: [T; 3], accel_norm: Option<T>, k: &StepCoefs<T>) -> [T; 3] {
+    fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
         match self {
-            Some(s) => s.correct(gyro, accel_norm, k),
+            Some(s) => s.correct(gyro, accel, k),
             None => gyro,
         }
     }
@@ -150,6 +242,17 @@ impl<T: Scalar, S: GyroStage<T>> GyroStage<T> for Option<S> {
     fn reset(&mut self) {
         if let Some(s) = self {
             s.reset();
+        }
+    }
+    fn feedback(&mut self, rest: [T; 3], vote: [T; 3], k: &StepCoefs<T>) {
+        if let Some(s) = self {
+            s.feedback(rest, vote, k);
+        }
+    }
+    fn calibrated(&self) -> bool {
+        match self {
+            Some(s) => s.calibrated(),
+            None => false,
         }
     }
 }
@@ -173,6 +276,23 @@ impl<T: Scalar, S: Gate<T>> Gate<T> for Option<S> {
         match self {
             Some(s) => s.rejects(accel_norm),
             None => false,
+        }
+    }
+    fn screen(&mut self, s: &Screen<'_, T>) -> Verdict {
+        match self {
+            Some(g) => g.screen(s),
+            None => Verdict::default(),
+        }
+    }
+    fn over_range(&self, accel: [T; 3], gyro: [T; 3]) -> [bool; 2] {
+        match self {
+            Some(g) => g.over_range(accel, gyro),
+            None => [false, false],
+        }
+    }
+    fn reset(&mut self) {
+        if let Some(g) = self {
+            g.reset();
         }
     }
 }

@@ -1,0 +1,340 @@
+//! Gyro bias without a still start: a rest detector on the gyro alone (as Fusion's
+//! `FusionOffset`), and a correction during motion from the accelerometer's disagreement
+//! with `Rest` (the integral term of a PI observer, as Mahony's filter; VQF estimates the
+//! bias in motion too).
+
+use super::bias::q16;
+use super::GyroStage;
+use crate::error::ConfigError;
+use crate::estimator::{cross, sub3, StepCoefs};
+use crate::scalar::{Coef, Scalar, Value};
+
+/// The settings of [`BiasTracker`], in physical units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BiasTracking {
+    /// Rest detector: every component of the gyro reading minus the bias, low-passed with
+    /// [`BiasTracking::rest_filter_s`], below this, rad/s (> 0).
+    pub rest_rate_rad_s: f64,
+    /// Time constant of that low-pass, s (> 0): it takes the white noise out of the test, so
+    /// that the same threshold works from 50 Hz to 1 kHz.
+    pub rest_filter_s: f64,
+    /// Rest detector, optional: every component of the accelerometer reading minus its
+    /// low-pass (same time constant) below this, g (`None`: the gyro alone). A steadiness
+    /// test, not a magnitude test: an accelerometer with a gain or offset error still passes
+    /// at rest, while a slow rotation that the gyro test alone takes for bias does not.
+    pub rest_accel_g: Option<f64>,
+    /// Rest detector: the condition held for this long before the bias follows the gyro, s
+    /// (≥ 0).
+    pub rest_time_s: f64,
+    /// Time constant of the bias following the (low-passed) gyro at rest, s (> 0).
+    pub rest_tau_s: f64,
+    /// Time constant of the correction in motion, s (`None`: at rest only). The bias moves by
+    /// `(Rest × vote)·(T/τ)/motion_tau_s`, rad/s per step, where `Rest × vote` is the
+    /// tilt error the accelerometer sees (rad) and `T/τ` the estimator's accelerometer weight:
+    /// a bias error decays with about this time constant where it is observable (across
+    /// gravity; the bias about gravity does not tilt the estimate).
+    pub motion_tau_s: Option<f64>,
+    /// The time constant of the correction in motion once the bias has been calibrated at
+    /// rest, s (`None`: no correction in motion after a rest calibration). A rest
+    /// calibration is better than what motion tells (linear accelerations pass into the
+    /// correction), so this is longer than `motion_tau_s`.
+    pub motion_tau_after_rest_s: Option<f64>,
+    /// The largest bias estimate per axis, rad/s (> 0): a bound on what the correction in
+    /// motion can reach.
+    pub max_bias_rad_s: f64,
+}
+
+impl BiasTracking {
+    /// Rest: the gyro low-passed with 0.1 s within 0.04 rad/s (2.3 deg/s) of the bias and
+    /// the accelerometer within 0.05 g of its low-pass, held 1 s; the bias follows at rest
+    /// with τ = 1 s; in motion with 10 s until a rest calibration, 300 s after one; at most
+    /// 0.2 rad/s (11 deg/s).
+    pub const DEFAULT: BiasTracking = BiasTracking {
+        rest_rate_rad_s: 0.04,
+        rest_filter_s: 0.1,
+        rest_accel_g: Some(0.05),
+        rest_time_s: 1.0,
+        rest_tau_s: 1.0,
+        motion_tau_s: Some(10.0),
+        motion_tau_after_rest_s: Some(300.0),
+        max_bias_rad_s: 0.2,
+    };
+}
+
+impl Default for BiasTracking {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The bias-tracking stage: its settings as coefficients, and the estimate.
+///
+/// Calibrated ([`GyroStage::calibrated`], `Output::bias_calibrated`) once the bias has
+/// followed the gyro at rest for three rest time constants in total (95 % of the way), or
+/// the correction in motion has run for three motion time constants; a reset forgets it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BiasTracker<T: Scalar> {
+    rest_rate: Value<T>,
+    rest_accel: Option<Value<T>>,
+    max_bias: Value<T>,
+    rest_needed_q16: u32,
+    rest_done_needed_q16: u32,
+    motion_done_needed_q16: u32,
+    /// Per-second rates (`1/τ`) and their step fractions.
+    filter_rate: Coef<T>,
+    rest_rate_coef: Coef<T>,
+    motion_rate: Option<Coef<T>>,
+    rested_rate: Option<Coef<T>>,
+    filter_k: Coef<T>,
+    rest_k: Coef<T>,
+    motion_k: Coef<T>,
+    rested_k: Coef<T>,
+    /// The low-passed gyro, rad/s, with guard bits.
+    lpf: [T::Acc; 3],
+    /// The low-passed accelerometer, g, with guard bits.
+    acc_lpf: [T::Acc; 3],
+    bias: [T::Acc; 3],
+    still_q16: u32,
+    rest_done_q16: u32,
+    motion_done_q16: u32,
+    at_rest: bool,
+    started: bool,
+}
+
+const fn rate<T: Scalar>(tau_s: f64) -> Result<Coef<T>, ConfigError> {
+    match Coef::from_f64(1.0 / tau_s) {
+        Some(c) => Ok(c),
+        None => Err(ConfigError::NotRepresentable),
+    }
+}
+
+const fn positive(x: f64) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+impl<T: Scalar> BiasTracker<T> {
+    /// The stage with settings `s`: [`ConfigError::BiasTracking`] when a setting is out of
+    /// its range, [`ConfigError::NotRepresentable`] when a value does not fit `T`.
+    pub const fn new(s: BiasTracking) -> Result<Self, ConfigError> {
+        let motion_ok = match (s.motion_tau_s, s.motion_tau_after_rest_s) {
+            (Some(t), None) | (None, Some(t)) => positive(t),
+            (Some(t), Some(u)) => positive(t) && positive(u),
+            (None, None) => true,
+        };
+        if !(positive(s.rest_rate_rad_s)
+            && positive(s.rest_filter_s)
+            && s.rest_time_s.is_finite()
+            && s.rest_time_s >= 0.0
+            && positive(s.rest_tau_s)
+            && motion_ok
+            && positive(s.max_bias_rad_s)
+            && match s.rest_accel_g {
+                Some(g) => positive(g),
+                None => true,
+            })
+        {
+            return Err(ConfigError::BiasTracking);
+        }
+        let filter_rate = match rate::<T>(s.rest_filter_s) {
+            Ok(c) => c,
+            Err(e) => return Err(e),
+        };
+        let rest_rate_coef = match rate::<T>(s.rest_tau_s) {
+            Ok(c) => c,
+            Err(e) => return Err(e),
+        };
+        let (motion_rate, motion_done) = match s.motion_tau_s {
+            Some(t) => match rate::<T>(t) {
+                Ok(c) => (Some(c), q16(3.0 * t)),
+                Err(e) => return Err(e),
+            },
+            None => (None, u32::MAX),
+        };
+        let rested_rate = match s.motion_tau_after_rest_s {
+            Some(t) => match rate::<T>(t) {
+                Ok(c) => Some(c),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
+        let rest_accel = match s.rest_accel_g {
+            Some(g) => match Value::from_f64(g) {
+                Some(v) => Some(v),
+                None => return Err(ConfigError::NotRepresentable),
+            },
+            None => None,
+        };
+        match (
+            Value::from_f64(s.rest_rate_rad_s),
+            Value::from_f64(s.max_bias_rad_s),
+        ) {
+            (Some(rest_rate), Some(max_bias)) => Ok(BiasTracker {
+                rest_rate,
+                rest_accel,
+                max_bias,
+                rest_needed_q16: q16(s.rest_time_s),
+                rest_done_needed_q16: q16(3.0 * s.rest_tau_s),
+                motion_done_needed_q16: motion_done,
+                filter_rate,
+                rest_rate_coef,
+                motion_rate,
+                rested_rate,
+                filter_k: Coef::ZERO,
+                rest_k: Coef::ZERO,
+                motion_k: Coef::ZERO,
+                rested_k: Coef::ZERO,
+                lpf: [T::ACC_ZERO; 3],
+                acc_lpf: [T::ACC_ZERO; 3],
+                bias: [T::ACC_ZERO; 3],
+                still_q16: 0,
+                rest_done_q16: 0,
+                motion_done_q16: 0,
+                at_rest: false,
+                started: false,
+            }),
+            _ => Err(ConfigError::NotRepresentable),
+        }
+    }
+
+    /// Whether the last step was taken at rest (the bias followed the gyro).
+    pub fn at_rest(&self) -> bool {
+        self.at_rest
+    }
+
+    /// The bias, each component clamped to `±max_bias`.
+    #[inline]
+    fn clamp(&mut self) {
+        let lim = self.max_bias.get();
+        let mut b = self.bias;
+        let mut i = 0;
+        while i < 3 {
+            let v = T::from_acc(b[i]);
+            if v > lim {
+                b[i] = lim.to_acc();
+            } else if v < lim.neg_s() {
+                b[i] = lim.neg_s().to_acc();
+            }
+            i += 1;
+        }
+        self.bias = b;
+    }
+}
+
+impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
+    fn retime(&mut self, k: &StepCoefs<T>) {
+        self.filter_k = self.filter_rate.mul(k.dt).min_one();
+        self.rest_k = self.rest_rate_coef.mul(k.dt).min_one();
+        self.motion_k = match self.motion_rate {
+            Some(r) => r.mul(k.w_acc).min_one(),
+            None => Coef::ZERO,
+        };
+        self.rested_k = match self.rested_rate {
+            Some(r) => r.mul(k.w_acc).min_one(),
+            None => Coef::ZERO,
+        };
+    }
+
+    fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
+        if !self.started {
+            // The low-passes start from the first readings.
+            self.lpf = gyro.map(T::to_acc);
+            if let Some((a, _)) = accel {
+                self.acc_lpf = a.map(T::to_acc);
+            }
+            self.started = true;
+        }
+        let steady = match (self.rest_accel, accel) {
+            (None, _) => true,
+            (Some(lim), Some((a, _))) => {
+                let [l0, l1, l2] = self.acc_lpf;
+                let [f0, f1, f2] = self.acc_lpf.map(T::from_acc);
+                let [a0, a1, a2] = a;
+                let (d0, d1, d2) = (a0.sub_s(f0), a1.sub_s(f1), a2.sub_s(f2));
+                self.acc_lpf = [
+                    T::acc_mul_coef(l0, d0, self.filter_k),
+                    T::acc_mul_coef(l1, d1, self.filter_k),
+                    T::acc_mul_coef(l2, d2, self.filter_k),
+                ];
+                let lim = lim.get();
+                d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim
+            }
+            (Some(_), None) => false,
+        };
+        let [l0, l1, l2] = self.lpf;
+        let [f0, f1, f2] = self.lpf.map(T::from_acc);
+        let [g0, g1, g2] = gyro;
+        self.lpf = [
+            T::acc_mul_coef(l0, g0.sub_s(f0), self.filter_k),
+            T::acc_mul_coef(l1, g1.sub_s(f1), self.filter_k),
+            T::acc_mul_coef(l2, g2.sub_s(f2), self.filter_k),
+        ];
+        let dev = sub3(self.lpf.map(T::from_acc), self.bias());
+        let lim = self.rest_rate.get();
+        let [d0, d1, d2] = dev;
+        let still = steady && d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim;
+        self.still_q16 = if still {
+            self.still_q16.saturating_add(k.dt_q16)
+        } else {
+            0
+        };
+        self.at_rest = still && self.still_q16 >= self.rest_needed_q16;
+        if self.at_rest {
+            let [b0, b1, b2] = self.bias;
+            self.bias = [
+                T::acc_mul_coef(b0, d0, self.rest_k),
+                T::acc_mul_coef(b1, d1, self.rest_k),
+                T::acc_mul_coef(b2, d2, self.rest_k),
+            ];
+            self.clamp();
+            self.rest_done_q16 = self.rest_done_q16.saturating_add(k.dt_q16);
+        }
+        sub3(gyro, self.bias())
+    }
+
+    fn feedback(&mut self, rest: [T; 3], vote: [T; 3], k: &StepCoefs<T>) {
+        let rested = self.rest_done_q16 >= self.rest_done_needed_q16;
+        let (on, c) = if rested {
+            (self.rested_rate.is_some(), self.rested_k)
+        } else {
+            (self.motion_rate.is_some(), self.motion_k)
+        };
+        if self.at_rest || !on {
+            return;
+        }
+        // Rest × vote: the rotation (rad, sensor frame) the bias error has added to Rest.
+        let [e0, e1, e2] = cross(rest, vote);
+        let [b0, b1, b2] = self.bias;
+        self.bias = [
+            T::acc_mul_coef(b0, e0, c),
+            T::acc_mul_coef(b1, e1, c),
+            T::acc_mul_coef(b2, e2, c),
+        ];
+        self.clamp();
+        self.motion_done_q16 = self.motion_done_q16.saturating_add(k.dt_q16);
+    }
+
+    fn calibrated(&self) -> bool {
+        self.rest_done_q16 >= self.rest_done_needed_q16
+            || self.motion_done_q16 >= self.motion_done_needed_q16
+    }
+
+    fn bias(&self) -> [T; 3] {
+        self.bias.map(T::from_acc)
+    }
+
+    fn set_bias(&mut self, bias: [T; 3]) {
+        self.bias = bias.map(T::to_acc);
+        self.clamp();
+    }
+
+    fn reset(&mut self) {
+        self.lpf = [T::ACC_ZERO; 3];
+        self.acc_lpf = [T::ACC_ZERO; 3];
+        self.bias = [T::ACC_ZERO; 3];
+        self.still_q16 = 0;
+        self.rest_done_q16 = 0;
+        self.motion_done_q16 = 0;
+        self.at_rest = false;
+        self.started = false;
+    }
+}
