@@ -3,12 +3,13 @@
 //! of `inclino-sim`, beside the other presets.
 //!
 //! `cargo run --release --example robust > robust.md` writes the markdown of docs/BEYOND.md's
-//! robustness sections to stdout. Data: BROAD (Laidig, Caruso, Cereatti, Seel, Data 6(7):72,
+//! robustness tables to stdout; `cargo run --release --example robust explore` prints the
+//! variants the preset was chosen from (f64, BROAD and the suite). Data: BROAD (Laidig, Caruso, Cereatti, Seel, Data 6(7):72,
 //! 2021, doi:10.3390/data6070072), CC-BY-4.0, in ../shared/data/broad.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use fixed::types::{I16F16, I6F10};
-use inclino::{BiasTracking, Config, Rejection, Scalar, SensorRange};
+use inclino::{BiasTracking, Config, Rejection, Scalar};
 
 #[path = "../tests/robust_common/mod.rs"]
 mod robust_common;
@@ -19,44 +20,33 @@ fn score<T: Scalar>(cfg: &Config, t: &Trace) -> f64 {
 }
 
 fn explore(broad: &[Trace], suite: &[Trace]) {
-    let base = Config::ROTATION;
-    let mut cands: Vec<(String, Config)> = vec![("tuned".into(), base)];
-    let tr = |m: Option<f64>, r: Option<f64>, rt: f64, rtime: f64| Config {
-        gyro_bias: None,
-        bias_tracking: Some(BiasTracking {
-            motion_tau_s: m,
-            motion_tau_after_rest_s: r,
-            rest_tau_s: rt,
-            rest_time_s: rtime,
-            ..BiasTracking::DEFAULT
-        }),
-        ..base
-    };
-    for r in [None, Some(300.0)] {
-        cands.push((format!("m=10 r={r:?}"), tr(Some(10.0), r, 1.0, 1.0)));
-    }
-    let t = tr(Some(10.0), Some(300.0), 1.0, 1.0);
-    for (w, l) in [(0.7, 1.5), (1.5, 1.5), (1.0, 1.0), (1.0, 2.0)] {
+    let mut cands: Vec<(String, Config)> = vec![
+        ("Config::rotation()".into(), Config::ROTATION),
+        ("recommended".into(), Config::RECOMMENDED),
+    ];
+    for (rate, time) in [(0.03, 1.0), (0.025, 1.0), (0.04, 1.5)] {
         cands.push((
-            format!("w={w} l={l}"),
+            format!("rest {rate} rad/s for {time} s"),
             Config {
-                weight: inclino::Weight::TimeConstant(w),
-                accel_lpf_s: Some(l),
-                ..t
+                bias_tracking: Some(BiasTracking {
+                    rest_rate_rad_s: rate,
+                    rest_time_s: time,
+                    ..BiasTracking::DEFAULT
+                }),
+                ..Config::RECOMMENDED
             },
         ));
     }
-    for (a, n) in [(30.0, Some(0.5)), (45.0, None), (20.0, Some(1.0))] {
+    for (a, n) in [(20.0, Some(1.0)), (30.0, Some(0.5)), (45.0, None)] {
         cands.push((
-            format!("rej {a} {n:?}"),
+            format!("+ rejection {a} deg, {n:?} g"),
             Config {
                 rejection: Some(Rejection {
                     max_angle_deg: a,
                     max_norm_error_g: n,
                     recovery_s: 5.0,
                 }),
-                sensor_range: Some(SensorRange::DEFAULT),
-                ..t
+                ..Config::RECOMMENDED
             },
         ));
     }
