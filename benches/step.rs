@@ -1,4 +1,5 @@
-//! Host cost of one `Estimator::update`, ns per step, per type × mode (issue 4).
+//! Host cost of one `Estimator::update`, ns per step, per type × preset
+//! (`inclino::presets::Preset::ALL`, each in its own static type, as a firmware runs it).
 //!
 //! Inputs: 1024 seeded, physically plausible samples at 285.714 Hz: the sensor turns with a
 //! smooth angular velocity (up to about 3 rad/s), the up vector follows dR/dt = −ω × R
@@ -7,9 +8,11 @@
 //! estimator is built outside the timed closure. Cycle counts on real instruction sets:
 //! `mcu/run-cost.sh`, docs/COST.md.
 use core::hint::black_box;
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::{Config, Estimator, Form, Mode, Scalar, TimeStep};
+use inclino::presets::{Preset, Visitor};
+use inclino::{Scalar, TiltFilter, TimeStep};
 
 const N: usize = 1024;
 const DT: f64 = 1.0 / 285.714;
@@ -58,31 +61,26 @@ fn samples() -> Vec<([f64; 3], [f64; 3])> {
         .collect()
 }
 
-fn modes() -> [(&'static str, Config); 4] {
-    [
-        (
-            "article SinTan",
-            Config {
-                form: Form::SinTan,
-                ..Config::default()
-            },
-        ),
-        (
-            "article CotSec",
-            Config {
-                form: Form::CotSec,
-                ..Config::default()
-            },
-        ),
-        (
-            "rotation",
-            Config {
-                mode: Mode::Rotation,
-                ..Config::default()
-            },
-        ),
-        ("Config::rotation()", Config::rotation()),
-    ]
+/// Times one preset in its own (static) type: what a firmware runs.
+struct Timer<'a, 'c, T: Scalar> {
+    group: &'a mut BenchmarkGroup<'c, WallTime>,
+    data: &'a [([T; 3], [T; 3])],
+    dt: TimeStep<T>,
+}
+
+impl<T: Scalar> Visitor<T> for Timer<'_, '_, T> {
+    type Out = ();
+    fn visit<E: TiltFilter<T> + Copy>(&mut self, preset: Preset, mut est: E) {
+        let (data, dt) = (self.data, self.dt);
+        let mut i = 0usize;
+        self.group.bench_function(preset.name(), |b| {
+            b.iter(|| {
+                let (a, g) = data[i];
+                i = (i + 1) % data.len();
+                est.update(black_box(a), black_box(g), dt)
+            })
+        });
+    }
 }
 
 fn bench_type<T: Scalar>(c: &mut Criterion, name: &str, input: &[([f64; 3], [f64; 3])]) {
@@ -90,23 +88,23 @@ fn bench_type<T: Scalar>(c: &mut Criterion, name: &str, input: &[([f64; 3], [f64
         .iter()
         .map(|(a, g)| (a.map(T::from_f64), g.map(T::from_f64)))
         .collect();
+    let Ok(dt) = TimeStep::<T>::from_seconds(DT) else {
+        eprintln!("{name}: time step rejected, not measured");
+        return;
+    };
     let mut group = c.benchmark_group(format!("update/{name}"));
-    for (mode, config) in modes() {
-        let (Ok(mut est), Ok(dt)) = (
-            Estimator::<T>::new(&config),
-            TimeStep::<T>::from_seconds(DT),
-        ) else {
-            eprintln!("{name} {mode}: configuration rejected, not measured");
-            continue;
-        };
-        let mut i = 0usize;
-        group.bench_function(mode, |b| {
-            b.iter(|| {
-                let (a, g) = data[i];
-                i = (i + 1) % data.len();
-                est.update(black_box(a), black_box(g), &dt)
-            })
-        });
+    let mut timer = Timer {
+        group: &mut group,
+        data: &data,
+        dt,
+    };
+    for preset in Preset::ALL {
+        if preset.visit(&mut timer).is_err() {
+            eprintln!(
+                "{name} {}: configuration rejected, not measured",
+                preset.name()
+            );
+        }
     }
     group.finish();
 }

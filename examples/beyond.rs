@@ -10,7 +10,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::{Config, GyroBias, Mode, Scalar};
+use inclino::{Config, GyroBias, ModeConfig, Scalar, Weight};
 use std::path::PathBuf;
 
 #[path = "../tests/common/mod.rs"]
@@ -40,13 +40,12 @@ struct Setting {
 impl Setting {
     fn config(&self) -> Config {
         Config {
-            mode: Mode::Rotation,
-            time_constant_s: Some(self.tau),
+            mode: ModeConfig::Rotation,
+            weight: Weight::TimeConstant(self.tau),
             accel_lpf_s: self.lpf,
             accel_gate_g: self.gate,
             gyro_bias: self.bias.then(GyroBias::default),
             trapezoid: self.trapezoid,
-            ..Config::default()
         }
     }
     fn label(&self) -> String {
@@ -90,8 +89,8 @@ fn main() {
     println!("|---|{}---|", "---|".repeat(5));
     let article = Config::default();
     let exact = Config {
-        mode: Mode::Rotation,
-        w_gyro: 1000.0,
+        mode: ModeConfig::Rotation,
+        weight: Weight::WGyro(1000.0),
         ..Config::default()
     };
     for (label, cfg) in [
@@ -238,7 +237,7 @@ fn main() {
     precision_row::<I8F24>("I8F24", &data, &cfg, &f64_runs);
     precision_row::<I4F12>("I4F12", &data, &cfg, &f64_runs);
     precision_row::<I6F10>("I6F10", &data, &cfg, &f64_runs);
-    println!("\n## Against the aim of issue 6\n");
+    println!("\n## Against the accuracy aim\n");
     println!(
         "- Mean inclination RMSE of `Config::rotation()` over the five trials, f64: {preset_mean:.3}° \
          (aim ≤ 0.85°: {}); tuned on the other four and checked on the fifth: {:.3}° mean.",

@@ -6,12 +6,12 @@ mod common;
 
 use common::{angle_deg, norm};
 use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::{Config, ConfigError, Estimator, GyroBias, Mode, Scalar, TimeStep};
+use inclino::{Config, ConfigError, DynEstimator, GyroBias, ModeConfig, Scalar, TimeStep, Weight};
 
 fn rot() -> Config {
     Config {
-        mode: Mode::Rotation,
-        w_gyro: 1e9,
+        mode: ModeConfig::Rotation,
+        weight: Weight::WGyro(1e9),
         ..Config::default()
     }
 }
@@ -38,12 +38,12 @@ fn up_after(w: [f64; 3], t: f64) -> [f64; 3] {
 
 fn tracks_3_axis_turn<T: Scalar>(tol_deg: f64) {
     let w = [0.7, -0.4, 1.1]; // rad/s, with yaw
-    let mut est = Estimator::<T>::new(&rot()).unwrap();
+    let mut est = rot().build::<T>().unwrap();
     let dt = TimeStep::from_seconds(0.005).unwrap();
-    est.update([0.0, 0.0, 1.0].map(T::from_f64), [T::ZERO; 3], &dt);
+    est.update([0.0, 0.0, 1.0].map(T::from_f64), [T::ZERO; 3], dt);
     let mut worst: f64 = 0.0;
     for n in 1..=400 {
-        let out = est.update([0.0, 0.0, 1.0].map(T::from_f64), w.map(T::from_f64), &dt);
+        let out = est.update([0.0, 0.0, 1.0].map(T::from_f64), w.map(T::from_f64), dt);
         worst = worst.max(angle_deg(
             out.rest.map(T::to_f64),
             up_after(w, 0.005 * n as f64),
@@ -73,7 +73,7 @@ fn yaw_alone_does_not_tilt() {
     // A sensor tilted by 0.3 rad spins about its own z at 3 rad/s: "up" turns
     // about z in the sensor frame, keeping its angle to z.
     for cfg in [rot(), Config::rotation()] {
-        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let mut est = cfg.build::<I16F16>().unwrap();
         let dt = TimeStep::from_seconds(0.004).unwrap();
         let mut worst: f64 = 0.0;
         for n in 0..1000 {
@@ -86,7 +86,7 @@ fn yaw_alone_does_not_tilt() {
             let out = est.update(
                 up.map(I16F16::from_f64),
                 [0.0, 0.0, 3.0].map(I16F16::from_f64),
-                &dt,
+                dt,
             );
             worst = worst.max(angle_deg(out.rest.map(I16F16::to_f64), up));
         }
@@ -105,14 +105,14 @@ fn start_up_calibration_finds_a_constant_bias() {
         ..Config::rotation()
     };
     for dt_s in [0.01, 0.001] {
-        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let mut est = cfg.build::<I16F16>().unwrap();
         let dt = TimeStep::from_seconds(dt_s).unwrap();
         let n = (3.0 / dt_s) as usize; // 3 s still; calibration is 1 s with tau 0.25 s
         for _ in 0..n {
             est.update(
                 [0.0, 0.0, 1.0].map(I16F16::from_f64),
                 bias.map(I16F16::from_f64),
-                &dt,
+                dt,
             );
         }
         let b = est.gyro_bias().map(I16F16::to_f64);
@@ -128,19 +128,19 @@ fn start_up_calibration_finds_a_constant_bias() {
 
 #[test]
 fn online_bias_follows_a_drift_only_at_rest() {
-    let mut est = Estimator::<f64>::new(&Config::rotation()).unwrap();
+    let mut est = Config::rotation().build::<f64>().unwrap();
     let dt = TimeStep::from_seconds(0.01).unwrap();
     for _ in 0..200 {
-        est.update([0.0, 0.0, 1.0], [0.0; 3], &dt);
+        est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
     }
     // Moving (1 rad/s about x, accelerometer far from 1 g): the bias must not learn it.
     for _ in 0..300 {
-        est.update([0.0, 0.0, 1.5], [1.0, 0.0, 0.0], &dt);
+        est.update([0.0, 0.0, 1.5], [1.0, 0.0, 0.0], dt);
     }
     assert!(est.gyro_bias()[0].abs() < 1e-9, "{:?}", est.gyro_bias());
     // At rest with a new offset of 0.02 rad/s: learnt with tau 20 s after 0.5 s at rest.
     for _ in 0..6000 {
-        est.update([0.0, 0.0, 1.0], [0.02, 0.0, 0.0], &dt);
+        est.update([0.0, 0.0, 1.0], [0.02, 0.0, 0.0], dt);
     }
     let b = est.gyro_bias()[0];
     let want = 0.02 * (1.0 - (-(60.0 - 0.5) / 20.0f64).exp());
@@ -151,18 +151,18 @@ fn online_bias_follows_a_drift_only_at_rest() {
 fn acceleration_gate_ignores_samples_far_from_1_g() {
     let cfg = Config {
         accel_gate_g: Some(0.3),
-        w_gyro: 0.0,
+        weight: Weight::WGyro(0.0),
         ..Config::default()
     };
-    let mut est = Estimator::<I4F12>::new(&cfg).unwrap();
+    let mut est = cfg.build::<I4F12>().unwrap();
     let dt = TimeStep::from_seconds(0.01).unwrap();
-    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
     // A 2 g tap sideways: gated, so even with wGyro = 0 the state holds.
-    let out = est.update([2.0, 0.0, 0.5].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    let out = est.update([2.0, 0.0, 0.5].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
     assert!(out.accel_gated && !out.accel_rejected);
     assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 0.0, 1.0]);
     // 1.2 g passes the gate: with wGyro = 0 the state jumps to it.
-    let out = est.update([0.0, 1.2, 0.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    let out = est.update([0.0, 1.2, 0.0].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
     assert!(!out.accel_gated);
     assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 1.0, 0.0]);
 }
@@ -175,23 +175,19 @@ fn time_constant_holds_across_sample_rates() {
     let tau = 0.5;
     let target = [30f64.to_radians().sin(), 0.0, 30f64.to_radians().cos()];
     let mut reached = Vec::new();
-    for mode in [Mode::Article, Mode::Rotation] {
+    for mode in [ModeConfig::ARTICLE, ModeConfig::Rotation] {
         for hz in [100.0, 1000.0] {
             let cfg = Config {
                 mode,
-                time_constant_s: Some(tau),
+                weight: Weight::TimeConstant(tau),
                 ..Config::default()
             };
-            let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+            let mut est = cfg.build::<I16F16>().unwrap();
             let dt = TimeStep::from_seconds(1.0 / hz).unwrap();
-            est.update(
-                [0.0, 0.0, 1.0].map(I16F16::from_f64),
-                [I16F16::ZERO; 3],
-                &dt,
-            );
+            est.update([0.0, 0.0, 1.0].map(I16F16::from_f64), [I16F16::ZERO; 3], dt);
             let steps = (tau * hz) as usize;
             for _ in 0..steps {
-                est.update(target.map(I16F16::from_f64), [I16F16::ZERO; 3], &dt);
+                est.update(target.map(I16F16::from_f64), [I16F16::ZERO; 3], dt);
             }
             let moved = angle_deg([0.0, 0.0, 1.0], est.rest().map(I16F16::to_f64));
             reached.push(moved / 30.0);
@@ -211,15 +207,15 @@ fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
     let run = |lpf: Option<f64>| {
         let cfg = Config {
             accel_lpf_s: lpf,
-            time_constant_s: Some(0.2),
+            weight: Weight::TimeConstant(0.2),
             ..Config::rotation()
         };
-        let mut est = Estimator::<I16F16>::new(&cfg).unwrap();
+        let mut est = cfg.build::<I16F16>().unwrap();
         let dt = TimeStep::from_seconds(dt_s).unwrap();
         let mut worst: f64 = 0.0;
         for n in 0..2000 {
             let a = 0.5 * (2.0 * std::f64::consts::PI * 2.0 * n as f64 * dt_s).sin();
-            let out = est.update([a, 0.0, 1.0].map(I16F16::from_f64), [I16F16::ZERO; 3], &dt);
+            let out = est.update([a, 0.0, 1.0].map(I16F16::from_f64), [I16F16::ZERO; 3], dt);
             if n > 600 {
                 worst = worst.max(angle_deg(out.rest.map(I16F16::to_f64), [0.0, 0.0, 1.0]));
             }
@@ -236,18 +232,18 @@ fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
 
 #[test]
 fn bad_settings_of_the_new_modes_are_rejected() {
-    let e = |cfg: Config| Estimator::<f32>::new(&cfg).err();
+    let e = |cfg: Config| cfg.build::<f32>().err();
     let r = Config::rotation();
     assert_eq!(
         e(Config {
-            time_constant_s: Some(0.0),
+            weight: Weight::TimeConstant(0.0),
             ..r
         }),
         Some(ConfigError::TimeConstant)
     );
     assert_eq!(
         e(Config {
-            time_constant_s: Some(f64::NAN),
+            weight: Weight::TimeConstant(f64::NAN),
             ..r
         }),
         Some(ConfigError::TimeConstant)
@@ -302,12 +298,12 @@ fn bad_settings_of_the_new_modes_are_rejected() {
 
 #[test]
 fn rotation_mode_free_fall_and_bad_gyro() {
-    let mut est = Estimator::<I4F12>::new(&Config::rotation()).unwrap();
+    let mut est = Config::rotation().build::<I4F12>().unwrap();
     let dt = TimeStep::from_seconds(0.01).unwrap();
-    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], &dt);
+    est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
     // Free fall: gyro step only.
     for _ in 0..50 {
-        let out = est.update([I4F12::ZERO; 3], [1.0, 0.0, 0.0].map(I4F12::from_f64), &dt);
+        let out = est.update([I4F12::ZERO; 3], [1.0, 0.0, 0.0].map(I4F12::from_f64), dt);
         assert!(out.accel_rejected && (norm(out.rest.map(I4F12::to_f64)) - 1.0).abs() < 1e-3);
     }
     let r = est.rest().map(I4F12::to_f64);
@@ -321,33 +317,32 @@ fn rotation_mode_cross_product_cannot_saturate_in_a_8_format() {
     // little in one step. The turn is now formed from R × ω/2.
     use fixed::types::I4F28;
     let cfg = Config {
-        mode: Mode::Rotation,
-        w_gyro: 0.0,
-        time_constant_s: Some(0.05),
+        mode: ModeConfig::Rotation,
+        weight: Weight::TimeConstant(0.05),
         ..Config::default()
     };
     let rest = [-0.06752827892205769, 0.6320598332784592, 0.7719716955315339];
     let gyro = [0.0, 5.708482339877795, -5.7290308551033196];
-    let step = |est: &mut Estimator<_>| {
+    let step = |est: &mut DynEstimator<I4F28>| {
         let dt = TimeStep::from_seconds(0.001).unwrap();
         est.update(
             [0.0, 0.0, 0.5].map(I4F28::from_f64),
             gyro.map(I4F28::from_f64),
-            &dt,
+            dt,
         )
         .rest
         .map(I4F28::to_f64)
     };
-    let mut q = Estimator::<I4F28>::new(&cfg).unwrap();
+    let mut q = cfg.build::<I4F28>().unwrap();
     q.set_state(rest.map(I4F28::from_f64), [I4F28::ZERO; 3]);
-    let mut f = Estimator::<f64>::new(&cfg).unwrap();
+    let mut f = cfg.build::<f64>().unwrap();
     f.set_state(rest.map(I4F28::from_f64).map(I4F28::to_f64), [0.0; 3]);
     let dt = TimeStep::from_seconds(0.001).unwrap();
     let want = f
         .update(
             [0.0, 0.0, 0.5],
             gyro.map(I4F28::from_f64).map(I4F28::to_f64),
-            &dt,
+            dt,
         )
         .rest;
     let got = step(&mut q);

@@ -11,9 +11,11 @@
 
 mod common;
 
-use common::{angle_deg, norm, unit};
+use common::{angle_deg, article_mode, article_mode_config, coef_of, norm, unit};
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::{Config, Estimator, Form, GyroBias, Mode, Scalar, TimeStep};
+use inclino::{
+    Config, ConfigError, DynEstimator, Form, GyroBias, ModeConfig, Scalar, TimeStep, Weight,
+};
 use proptest::prelude::*;
 use proptest::test_runner::{Config as PtConfig, FileFailurePersistence};
 
@@ -41,7 +43,7 @@ struct Bounds {
 // (a) forms differ only in rounding: each is ~8 roundings of quantities ≤ 2 and
 //     one normalization whose conditioning is ≤ 1/thr-free here because the
 //     plausible domain keeps |cos| ≥ 0.25 (amplification ≤ 4). So ≈ 32 rounding
-//     units: f64 1e-12 (the figure; ≈ 4500 eps), f32 32 eps ≈ 4e-6,
+//     units: f64 1e-12 (≈ 4500 eps), f32 32 eps ≈ 4e-6,
 //     Q: 32 LSB.
 // (b) a normalization rounds each component once after a reciprocal square root
 //     of ≤ 2 LSB error: ≤ 3 LSB per component, |v| within 4 LSB; floats 4 eps.
@@ -122,7 +124,7 @@ struct Case {
     w: f64,
     form: Form,
     trapezoid: bool,
-    mode: Mode,
+    rotation: bool,
     time_constant: Option<f64>,
     lpf: Option<f64>,
 }
@@ -162,7 +164,7 @@ fn plausible() -> impl Strategy<Value = Case> {
                     w,
                     form: if b { Form::CotSec } else { Form::SinTan },
                     trapezoid,
-                    mode: if rot { Mode::Rotation } else { Mode::Article },
+                    rotation: rot,
                     time_constant,
                     lpf,
                 }
@@ -175,7 +177,7 @@ fn plausible() -> impl Strategy<Value = Case> {
 fn in_type<T: Scalar>(c: &Case) -> Case {
     let r = |x: f64| T::from_f64(x).to_f64();
     // The state is normalized in T first (what T's estimator would hold).
-    let mut est = Estimator::<T>::new(&Config::default()).unwrap();
+    let mut est = Config::default().build::<T>().unwrap();
     est.set_state(c.rest.map(T::from_f64), [T::ZERO; 3]);
     Case {
         rest: est.rest().map(T::to_f64),
@@ -186,34 +188,49 @@ fn in_type<T: Scalar>(c: &Case) -> Case {
     }
 }
 
-fn estimator<T: Scalar>(c: &Case) -> (Estimator<T>, TimeStep<T>) {
+/// The weight of a case: the time constant when there is one, else `wGyro`.
+fn weight(w: f64, time_constant: Option<f64>) -> Weight {
+    match time_constant {
+        Some(tau) => Weight::TimeConstant(tau),
+        None => Weight::WGyro(w),
+    }
+}
+
+fn estimator<T: Scalar>(c: &Case) -> (DynEstimator<T>, TimeStep<T>) {
     let cfg = Config {
-        mode: c.mode,
-        form: c.form,
-        w_gyro: c.w,
-        time_constant_s: c.time_constant,
+        mode: if c.rotation {
+            ModeConfig::Rotation
+        } else {
+            article_mode_config(c.form, 0.01)
+        },
+        weight: weight(c.w, c.time_constant),
         accel_lpf_s: c.lpf,
         trapezoid: c.trapezoid,
         ..Config::default()
     };
-    let mut est = Estimator::<T>::new(&cfg).unwrap();
+    let mut est = cfg.build::<T>().unwrap();
     assert!(est.set_state(c.rest.map(T::from_f64), c.prev.map(T::from_f64)));
     (est, TimeStep::from_seconds(c.dt).unwrap())
 }
 
-/// (a): Rgyro by both forms from the same state; returns the worst component
-/// difference and the worst difference of squares.
+/// (a): Rgyro by both forms from the same state (the article's mode whatever the
+/// case's mode); returns the worst component difference and the worst difference of squares.
 fn forms_gap<T: Scalar>(c: &Case) -> (f64, f64) {
     let a = estimator::<T>(&Case {
         form: Form::SinTan,
+        rotation: false,
         ..c.clone()
     });
     let b = estimator::<T>(&Case {
         form: Form::CotSec,
+        rotation: false,
         ..c.clone()
     });
     let rates = [c.gyro[1], c.gyro[0]].map(T::from_f64);
-    match (a.0.rgyro(rates, &a.1), b.0.rgyro(rates, &b.1)) {
+    let rgyro = |(est, dt): &(DynEstimator<T>, TimeStep<T>)| {
+        article_mode(est).rgyro(est.rest(), rates, coef_of(*dt))
+    };
+    match (rgyro(&a), rgyro(&b)) {
         (Some(x), Some(y)) => {
             let mut gap: f64 = 0.0;
             let mut sq: f64 = 0.0;
@@ -234,8 +251,8 @@ fn step_gap_deg<T: Scalar>(c: &Case) -> f64 {
     let c = in_type::<T>(c);
     let (mut et, dtt) = estimator::<T>(&c);
     let (mut ef, dtf) = estimator::<f64>(&c);
-    let ot = et.update(c.acc.map(T::from_f64), c.gyro.map(T::from_f64), &dtt);
-    let of = ef.update(c.acc, c.gyro, &dtf);
+    let ot = et.update(c.acc.map(T::from_f64), c.gyro.map(T::from_f64), dtt);
+    let of = ef.update(c.acc, c.gyro, dtf);
     assert_eq!(
         ot.fallback, of.fallback,
         "a plausible case took a different branch"
@@ -248,10 +265,30 @@ fn unit_gap<T: Scalar>(c: &Case, seq: &[([f64; 3], [f64; 3])]) -> f64 {
     let (mut est, dt) = estimator::<T>(c);
     let mut worst: f64 = 0.0;
     for (acc, gyro) in seq {
-        let out = est.update(acc.map(T::from_f64), gyro.map(T::from_f64), &dt);
+        let out = est.update(acc.map(T::from_f64), gyro.map(T::from_f64), dt);
         worst = worst.max((norm(out.rest.map(T::to_f64)) - 1.0).abs());
     }
     worst
+}
+
+/// Builds an arbitrary configuration. A gate beyond the type's range is rejected, and must
+/// be ([`ConfigError::NotRepresentable`]); the case then runs with the widest gate the type
+/// holds.
+fn build_any<T: Scalar>(cfg: &Config) -> Result<DynEstimator<T>, TestCaseError> {
+    match cfg.build::<T>() {
+        Ok(est) => Ok(est),
+        Err(e) => {
+            let max = T::from_f64(f64::MAX).to_f64();
+            let gate = cfg.accel_gate_g.unwrap_or(0.0);
+            prop_assert_eq!(e, ConfigError::NotRepresentable, "{:?}", cfg);
+            prop_assert!(gate > max, "rejected {:?}: {:?}", cfg, e);
+            let widest = Config {
+                accel_gate_g: Some(max),
+                ..*cfg
+            };
+            Ok(widest.build::<T>().unwrap())
+        }
+    }
 }
 
 fn sequence() -> impl Strategy<Value = Vec<([f64; 3], [f64; 3])>> {
@@ -296,18 +333,17 @@ macro_rules! properties {
                     extras in (prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..10.0f64), any::<bool>()),
                 ) {
                     let (time_constant_s, accel_lpf_s, accel_gate_g, bias) = extras;
+                    let form = if form { Form::CotSec } else { Form::SinTan };
                     let cfg = Config {
-                        mode: if rot { Mode::Rotation } else { Mode::Article },
-                        form: if form { Form::CotSec } else { Form::SinTan },
-                        w_gyro: w, trapezoid, rz_threshold: thr,
-                        time_constant_s, accel_lpf_s, accel_gate_g,
+                        mode: if rot { ModeConfig::Rotation } else { article_mode_config(form, thr) },
+                        weight: weight(w, time_constant_s),
+                        trapezoid, accel_lpf_s, accel_gate_g,
                         gyro_bias: bias.then(GyroBias::default),
-                        ..Config::default()
                     };
-                    let mut est = Estimator::<$t>::new(&cfg).unwrap();
+                    let mut est = build_any::<$t>(&cfg)?;
                     let dt = TimeStep::from_seconds(dt).unwrap();
                     for (a, g) in [(first, gyro), (acc, gyro), (acc, first), (first, acc)] {
-                        let out = est.update(a, g, &dt);
+                        let out = est.update(a, g, dt);
                         let r = out.rest.map(<$t>::to_f64);
                         prop_assert!(r.iter().all(|x| x.is_finite()));
                         let n = norm(r);

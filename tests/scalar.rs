@@ -3,7 +3,12 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::Scalar;
+use inclino::{Coef, Scalar};
+
+/// The largest value of `T` (`from_f64` saturates).
+fn max_f64<T: Scalar>() -> f64 {
+    T::from_f64(f64::MAX).to_f64()
+}
 
 /// Slopes the estimator uses (time steps, weights, ±1/2) and a few extremes.
 const SLOPES: [f64; 9] = [
@@ -18,17 +23,17 @@ const SLOPES: [f64; 9] = [
     -3.0,
 ];
 
-/// `mul_add_coef`: within half an LSB of `x·k` (plus the 2^-(m−1) relative
+/// `mul_coef`: within half an LSB of `x·k` (plus the 2^-(m−1) relative
 /// rounding of the mantissa), for every 16-bit value, or a sweep of 32-bit ones.
 fn coef_products<T: Scalar>(xs: impl Iterator<Item = T> + Clone, frac: i32, mant_bits: i32) {
     let lsb = 2f64.powi(-frac);
     for k in SLOPES {
-        let c = T::coef(k, 0.0).unwrap();
+        let c = Coef::<T>::from_f64(k).unwrap();
         for x in xs.clone() {
             let want = x.to_f64() * k;
-            let got = x.mul_add_coef(&c).to_f64();
+            let got = x.mul_coef(c).to_f64();
             let tol = 0.5 * lsb + want.abs() * 2f64.powi(1 - mant_bits) + 1e-12;
-            let clipped = want.abs() >= T::max_f64();
+            let clipped = want.abs() >= max_f64::<T>();
             assert!(
                 clipped || (got - want).abs() <= tol,
                 "{x:?} * {k}: {got} vs {want}"
@@ -37,7 +42,7 @@ fn coef_products<T: Scalar>(xs: impl Iterator<Item = T> + Clone, frac: i32, mant
     }
 }
 
-/// `acc_mul_add` adds `x·k` with the accumulator's precision (guard bits), and
+/// `acc_mul_coef` adds `x·k` with the accumulator's precision (guard bits), and
 /// `from_acc(to_acc(x)) == x`.
 fn accumulators<T: Scalar>(
     xs: impl Iterator<Item = T> + Clone,
@@ -47,30 +52,30 @@ fn accumulators<T: Scalar>(
 ) {
     let acc_lsb = 2f64.powi(-(frac + guard));
     for k in SLOPES {
-        let c = T::coef(k, 0.0).unwrap();
+        let c = Coef::<T>::from_f64(k).unwrap();
         for x in xs.clone() {
             assert_eq!(T::from_acc(T::to_acc(x)), x);
             let base = T::to_acc(T::ONE.half());
-            let got = T::from_acc(T::acc_mul_add(base, x, &c)).to_f64();
+            let got = T::from_acc(T::acc_mul_coef(base, x, c)).to_f64();
             let want = 0.5 + x.to_f64() * k;
-            if (x.to_f64() * k).abs() >= T::max_f64() {
+            if (x.to_f64() * k).abs() >= max_f64::<T>() {
                 continue; // the product itself leaves the accumulator's range
             }
             let tol = 0.5 * 2f64.powi(-frac)
                 + acc_lsb
                 + (x.to_f64() * k).abs() * 2f64.powi(1 - mant_bits);
-            if want.abs() < T::max_f64() {
+            if want.abs() < max_f64::<T>() {
                 assert!((got - want).abs() <= tol, "{x:?} * {k}: {got} vs {want}");
             }
         }
     }
     // Many increments below an LSB add up: 10,000 × LSB/100 = 100 LSB.
     let lsb = 2f64.powi(-frac);
-    let c = T::coef(0.01, 0.0).unwrap();
+    let c = Coef::<T>::from_f64(0.01).unwrap();
     let mut a = T::to_acc(T::ZERO);
     let step = T::from_f64(lsb);
     for _ in 0..10_000 {
-        a = T::acc_mul_add(a, step, &c);
+        a = T::acc_mul_coef(a, step, c);
     }
     let got = T::from_acc(a).to_f64() / lsb;
     assert!((got - 100.0).abs() <= 1.0, "{got} LSB");
@@ -107,7 +112,7 @@ fn accumulator_products() {
 /// for vectors across the whole range, including the largest and the smallest.
 fn normalization<T: Scalar>(frac: i32) {
     let lsb = 2f64.powi(-frac);
-    let max = T::max_f64();
+    let max = max_f64::<T>();
     let mut n = 0;
     for &scale in &[lsb, 3.0 * lsb, 0.01, 0.7, 1.0, 3.0, max / 2.0, max] {
         for i in 0..200 {
@@ -165,6 +170,13 @@ fn float_normalization_survives_extremes() {
         let len = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
         assert!((len - 1.0).abs() < 4.0 * f32::EPSILON, "{v:?}");
     }
+    // |v| saturates at the type's largest value rather than overflowing to infinity.
+    let (_, n) = f32::normalize3([f32::MAX, f32::MAX, 1.0]).unwrap();
+    assert_eq!(n, f32::MAX);
+    let (_, n) = f64::normalize3([f64::MAX, -f64::MAX, f64::MAX]).unwrap();
+    assert_eq!(n, f64::MAX);
+    let (_, n) = f64::normalize3([3e300, 4e300, 0.0]).unwrap();
+    assert!((n - 5e300).abs() <= 5e300 * f64::EPSILON, "{n}");
     assert!(f64::normalize3([f64::NAN, 0.0, 1.0]).is_none());
     assert!(f64::normalize3([f64::INFINITY, 0.0, 1.0]).is_none());
     assert!(f64::normalize2(f64::NAN, 1.0).is_none());

@@ -2,6 +2,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fixed::types::{I16F16, I4F12, I4F28};
+use inclino::scalar::Format;
 use inclino::units::{AnalogChannel, Converter, DigitalChannel, G, RAD_PER_DEG};
 use inclino::{ConfigError, ReadingError, Scalar};
 
@@ -40,7 +41,7 @@ fn check_all_counts<T: Scalar>(ch: &AnalogChannel, out_per_unit: f64, lsb: f64) 
         let want = eq2(adc, ch) * out_per_unit;
         let got = conv.convert(adc).unwrap().to_f64();
         let nk = (adc as f64 * k).abs();
-        let tol = if T::FRAC_BITS.is_some() {
+        let tol = if matches!(T::FORMAT, Format::Fixed { .. }) {
             0.5 * lsb + 2f64.powi(-31) * nk + 1e-12
         } else {
             lsb * (nk + b.abs() + want.abs())

@@ -98,11 +98,11 @@ pub const BROAD_RATE_HZ: f64 = 285.714;
 
 /// The estimates of one run over a recording, as f64 unit vectors.
 pub fn run<T: inclino::Scalar>(rows: &[Row], cfg: &inclino::Config) -> Vec<[f64; 3]> {
-    let mut est = inclino::Estimator::<T>::new(cfg).unwrap();
+    let mut est = cfg.build::<T>().unwrap();
     let dt = inclino::TimeStep::<T>::from_seconds(1.0 / BROAD_RATE_HZ).unwrap();
     rows.iter()
         .map(|r| {
-            est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), &dt)
+            est.update(r.acc_g.map(T::from_f64), r.gyr.map(T::from_f64), dt)
                 .rest
                 .map(T::to_f64)
         })
@@ -161,4 +161,30 @@ pub fn shared_broad(names: &[&str]) -> Option<Vec<Vec<Row>>> {
         return None;
     }
     Some(names.iter().map(|n| load_broad(&dir.join(n))).collect())
+}
+
+/// The coefficient a time step hands the estimator (what `Article::rgyro` takes), read
+/// through the public API: the step coefficients after one update of a throwaway estimator.
+pub fn coef_of<T: inclino::Scalar>(dt: inclino::TimeStep<T>) -> inclino::Coef<T> {
+    let mut est = inclino::presets::article::<T>().unwrap();
+    est.update([T::ZERO; 3], [T::ZERO; 3], dt);
+    est.step_coefs().dt
+}
+
+/// The article mode of a run-time estimator (panics for the rotation mode).
+pub fn article_mode<T: inclino::Scalar>(est: &inclino::DynEstimator<T>) -> &inclino::Article<T> {
+    match est.mode() {
+        inclino::AnyMode::Article(a) => a,
+        inclino::AnyMode::Rotation(_) => panic!("not the article's mode"),
+    }
+}
+
+/// The article's settings with form `form` and fallback threshold `rz_threshold`,
+/// right-handed axes.
+pub fn article_mode_config(form: Form, rz_threshold: f64) -> inclino::ModeConfig {
+    inclino::ModeConfig::Article {
+        form,
+        rz_threshold,
+        axis_map: inclino::AxisMap::RIGHT_HANDED,
+    }
 }
