@@ -200,7 +200,12 @@ impl<T: Scalar> Coef<T> {
             return Some(Self::ZERO);
         }
         match T::FORMAT {
-            Format::F32 => Some(Self::raw((num as f32 / den as f32).to_bits() as i64, 0)),
+            // In f64, where both are exact, then rounded once more: correctly rounded (an
+            // f32 division of the rounded operands is not, beyond 2^24).
+            Format::F32 => Some(Self::raw(
+                ((num as f64 / den as f64) as f32).to_bits() as i64,
+                0,
+            )),
             Format::F64 => Some(Self::raw((num as f64 / den as f64).to_bits() as i64, 0)),
             Format::Fixed { bits, .. } => {
                 let mb = mant_bits(bits);
