@@ -46,6 +46,7 @@ impl Setting {
             accel_gate_g: self.gate,
             gyro_bias: self.bias.then(GyroBias::default),
             trapezoid: self.trapezoid,
+            ..Config::ROTATION
         }
     }
     fn label(&self) -> String {

@@ -87,6 +87,27 @@ fn random_config(r: &mut Rng) -> Config {
         }),
         accel_gate_g: (r.pick(3) == 0).then(|| r.range(0.05, 0.5)),
         accel_lpf_s: (r.pick(2) == 0).then(|| r.range(0.1, 3.0)),
+        ..Config::ARTICLE
+    }
+    .with_stages_of(r)
+}
+
+/// The later stages, each on at random (one bias stage at most).
+trait WithStages {
+    fn with_stages_of(self, r: &mut Rng) -> Self;
+}
+impl WithStages for Config {
+    fn with_stages_of(mut self, r: &mut Rng) -> Self {
+        if self.gyro_bias.is_none() && r.pick(3) == 0 {
+            self.bias_tracking = Some(inclino::stages::BiasTracking::DEFAULT);
+        }
+        if r.pick(3) == 0 {
+            self.rejection = Some(inclino::stages::Rejection::DEFAULT);
+        }
+        if r.pick(3) == 0 {
+            self.sensor_range = Some(inclino::stages::SensorRange::DEFAULT);
+        }
+        self
     }
 }
 
@@ -147,7 +168,7 @@ fn hostile<T: Scalar>(r: &mut Rng, class: u64, i: usize) -> ([T; 3], [T; 3]) {
             )
         }
         3 => {
-            if i % 2 == 0 {
+            if i.is_multiple_of(2) {
                 ([bits(r), bits(r), bits(r)], [bits(r), bits(r), bits(r)])
             } else {
                 ([T::ZERO, T::ZERO, T::ONE], [T::ZERO; 3])

@@ -321,7 +321,7 @@ where
         let (w_acc, w_gyr) = match self.weight {
             WeightCoef::Constant { w_acc, w_gyr } => (w_acc, w_gyr),
             WeightCoef::PerSecond(rate) => {
-                let w = rate.mul(d).min_one();
+                let w = rate.times(d).min_one();
                 (w, w.one_minus())
             }
         };

@@ -52,11 +52,13 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
             return false;
         };
         let r = *rest;
-        // `rest` is the accumulator rounded. The whole turn, then the accelerometer's
-        // correction: without a vote the estimate turns by the full measured angle.
+        // `rest` is the accumulator rounded. The whole turn, Rgyro, then the
+        // accelerometer's correction toward the vote from Rgyro: `wg·Rgyro + wa·Racc`, the
+        // article's weighted average; without a vote the estimate turns by the full
+        // measured angle.
         let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.dt);
         if let Some(a) = vote {
-            acc = UnitAcc::correct(acc, a, r, k.w_acc);
+            acc = UnitAcc::correct(acc, a, acc.map(T::from_acc), k.w_acc);
         }
         *rest = self.unit.settle(acc, r);
         false

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::presets::{self, ArticleSeed, PlainRotation, Preset, Tuned, Visitor};
+use inclino::presets::{self, ArticleSeed, PlainRotation, Preset, Recommended, Tuned, Visitor};
 use inclino::scalar::Format;
 use inclino::{const_ok, Config, Output, Scalar, TickClock, TiltFilter};
 
@@ -25,6 +25,10 @@ const TUNED_F32: Tuned<f32> = const_ok!(presets::tuned());
 const TUNED_F64: Tuned<f64> = const_ok!(presets::tuned());
 const TUNED_I16F16: Tuned<I16F16> = const_ok!(presets::tuned());
 const TUNED_I6F10: Tuned<I6F10> = const_ok!(presets::tuned());
+const RECOMMENDED_F32: Recommended<f32> = const_ok!(presets::recommended());
+const RECOMMENDED_F64: Recommended<f64> = const_ok!(presets::recommended());
+const RECOMMENDED_I16F16: Recommended<I16F16> = const_ok!(presets::recommended());
+const RECOMMENDED_I6F10: Recommended<I6F10> = const_ok!(presets::recommended());
 
 /// Deterministic uniform noise in [-1, 1) (64-bit LCG, fixed seed).
 struct Lcg(u64);
@@ -185,6 +189,10 @@ fn presets_built_in_a_const_run_as_built_at_run_time() {
     const_equals_run_time(TUNED_F64, Tuned);
     const_equals_run_time(TUNED_I16F16, Tuned);
     const_equals_run_time(TUNED_I6F10, Tuned);
+    const_equals_run_time(RECOMMENDED_F32, Recommended);
+    const_equals_run_time(RECOMMENDED_F64, Recommended);
+    const_equals_run_time(RECOMMENDED_I16F16, Recommended);
+    const_equals_run_time(RECOMMENDED_I6F10, Recommended);
 }
 
 #[test]
@@ -196,11 +204,13 @@ fn preset_names_and_settings() {
             "article SinTan",
             "article CotSec",
             "rotation",
-            "Config::rotation()"
+            "Config::rotation()",
+            "recommended"
         ]
     );
     assert_eq!(Preset::Article.config(), Config::ARTICLE);
     assert_eq!(Preset::Article.config(), Config::default());
     assert_eq!(Preset::Tuned.config(), Config::ROTATION);
     assert_eq!(Preset::Tuned.config(), Config::rotation());
+    assert_eq!(Preset::Recommended.config(), Config::RECOMMENDED);
 }

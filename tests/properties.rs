@@ -339,6 +339,7 @@ macro_rules! properties {
                         weight: weight(w, time_constant_s),
                         trapezoid, accel_lpf_s, accel_gate_g,
                         gyro_bias: bias.then(GyroBias::default),
+                        ..Config::ARTICLE
                     };
                     let mut est = build_any::<$t>(&cfg)?;
                     let dt = TimeStep::from_seconds(dt).unwrap();

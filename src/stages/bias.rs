@@ -150,9 +150,9 @@ impl<T: Scalar> BiasEstimator<T> {
 
 impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.startup_k = self.startup_rate.mul(k.dt).min_one();
+        self.startup_k = self.startup_rate.times(k.dt).min_one();
         self.online_k = match self.online_rate {
-            Some(r) => r.mul(k.dt).min_one(),
+            Some(r) => r.times(k.dt).min_one(),
             None => Coef::ZERO,
         };
     }

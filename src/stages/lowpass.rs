@@ -56,7 +56,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         true
     }
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.k = self.rate.mul(k.dt).min_one();
+        self.k = self.rate.times(k.dt).min_one();
     }
     fn reset(&mut self, accel: [T; 3]) {
         self.state = accel.map(T::to_acc);

@@ -109,7 +109,7 @@ fn entry_points<T: Scalar>(s: &mut Src) {
     let r = Coef::<T>::from_ratio(s.u32(), s.u32());
     out((c, r, Value::<T>::from_f64(s.f64()).map(Value::get), Value::new(a)));
     if let (Some(c), Some(r)) = (c, r) {
-        out((c.mul(r), c.min_one(), c.one_minus(), c.double(), c.to_q16(), c.to_f64()));
+        out((c.times(r), c.min_one(), c.one_minus(), c.double(), c.to_q16(), c.to_f64()));
         out((c.mul_count(s.u32()), c.is_positive(), a.mul_coef(c)));
         out(T::acc_mul_coef(a.to_acc(), b, c));
         out(T::from_acc(T::acc_mul_coef(T::to_acc(a), b, r)));
