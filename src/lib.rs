@@ -33,9 +33,6 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
-#[cfg(feature = "std")]
-extern crate std;
-
 pub mod error;
 pub mod estimator;
 pub mod qmath;
