@@ -39,6 +39,17 @@ pub mod qmath;
 pub mod scalar;
 pub mod units;
 
+/// The `fixed` crate this version is built with, so its types can be named
+/// without a separate dependency: `inclino::fixed::types::I16F16`.
+///
+/// ```
+/// use inclino::fixed::types::I16F16;
+///
+/// let half = I16F16::from_num(0.5);
+/// assert_eq!(half.to_bits(), 1 << 15);
+/// ```
+pub use fixed;
+
 pub use error::{ConfigError, ReadingError};
 pub use estimator::{
     AxisMap, Config, Estimator, Form, GyroBias, GyroChannel, Mode, Output, TimeStep,
