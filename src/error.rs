@@ -2,7 +2,8 @@
 //! (a raw sample outside what the sensor can produce).
 //!
 //! Both implement [`core::error::Error`] and [`core::fmt::Display`] without any
-//! feature.
+//! feature; with the `defmt` feature they implement `defmt::Format`, with the
+//! `serde` feature `serde::Serialize` and `serde::Deserialize`.
 
 use core::fmt;
 
@@ -12,6 +13,8 @@ use core::fmt;
 /// New variants may be added in minor releases, so a `match` on it needs a
 /// wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum ConfigError {
     /// `w_gyro` is negative, NaN or infinite (it must be a finite value ≥ 0).
@@ -97,6 +100,8 @@ impl core::error::Error for ConfigError {}
 /// New variants may be added in minor releases, so a `match` on it needs a
 /// wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum ReadingError {
     /// Counts above the full scale (`2^N − 1` for an N-bit ADC, `2^(N−1) − 1` for
@@ -236,5 +241,23 @@ mod tests {
             boxed.downcast_ref::<ReadingError>(),
             Some(&ReadingError::BelowRange)
         );
+    }
+
+    /// The variant names are the serialized form (a unit variant from a string).
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_reads_the_variant_names() {
+        use serde::de::value::{Error as DeError, StrDeserializer};
+        use serde::Deserialize;
+        for (name, e) in [
+            ("WGyro", ConfigError::WGyro),
+            ("TimeStep", ConfigError::TimeStep),
+        ] {
+            let read = ConfigError::deserialize(StrDeserializer::<DeError>::new(name));
+            assert_eq!(read, Ok(e));
+        }
+        let read = ReadingError::deserialize(StrDeserializer::<DeError>::new("BelowRange"));
+        assert_eq!(read, Ok(ReadingError::BelowRange));
+        assert!(ConfigError::deserialize(StrDeserializer::<DeError>::new("Nope")).is_err());
     }
 }
