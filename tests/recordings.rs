@@ -1,6 +1,8 @@
 //! Whole recordings: the rotation preset against its own f64 run in every Q
-//! format, and the accuracy docs/BEYOND.md publishes. Runs on the bundled BROAD
-//! excerpt always, and on the five trials in ../shared/data/broad when present.
+//! format, and the accuracy docs/BEYOND.md publishes. Runs on the BROAD excerpt
+//! bundled in inclino-study/data/ and on the five trials in ../shared/data/broad,
+//! each when present; a test whose data is absent (the excerpt is in a clone of
+//! the workspace, not in the published package) prints that it is skipped.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
@@ -52,6 +54,10 @@ fn deviations(recordings: &[Vec<Row>]) -> [f64; 3] {
 fn bundled_excerpt_rotation_mode_tracks_its_f64_run() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("inclino-study/data/broad_08_excerpt.csv");
+    if !path.exists() {
+        println!("skipped: inclino-study/data/broad_08_excerpt.csv is not in this package (it is in a clone of the workspace): nothing checked");
+        return;
+    }
     let rows = load_broad(&path);
     assert!(rows.len() > 1000);
     let [i16f16, i8f24, i6f10] = deviations(std::slice::from_ref(&rows));
