@@ -44,11 +44,17 @@
 // Inline asm on AVR is an unstable compiler feature (the AVR build already uses the unstable
 // `-Z build-std`).
 #![cfg_attr(target_arch = "avr", feature(asm_experimental_arch))]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
-#[cfg(feature = "std")]
-extern crate std;
-
-/// The `fixed` crate, so users name `inclino::fixed::types::I16F16` without matching versions.
+/// The `fixed` crate this version is built with, so its types can be named
+/// without a separate dependency: `inclino::fixed::types::I16F16`.
+///
+/// ```
+/// use inclino::fixed::types::I16F16;
+///
+/// let half = I16F16::from_num(0.5);
+/// assert_eq!(half.to_bits(), 1 << 15);
+/// ```
 pub use fixed;
 
 pub mod article;
