@@ -141,7 +141,7 @@ mod tests {
     use std::string::ToString;
     use std::vec::Vec;
 
-    const CONFIG_ERRORS: [ConfigError; 12] = [
+    const CONFIG_ERRORS: [ConfigError; 14] = [
         ConfigError::WGyro,
         ConfigError::RzThreshold,
         ConfigError::TimeStep,
@@ -153,6 +153,8 @@ mod tests {
         ConfigError::Vref,
         ConfigError::ZeroLevel,
         ConfigError::Sensitivity,
+        ConfigError::BiasTracking,
+        ConfigError::SensorRange,
         ConfigError::NotRepresentable,
     ];
     const READING_ERRORS: [ReadingError; 2] =
@@ -173,7 +175,9 @@ mod tests {
             ConfigError::Vref => 8,
             ConfigError::ZeroLevel => 9,
             ConfigError::Sensitivity => 10,
-            ConfigError::NotRepresentable => 11,
+            ConfigError::BiasTracking => 11,
+            ConfigError::SensorRange => 12,
+            ConfigError::NotRepresentable => 13,
         }
     }
 
