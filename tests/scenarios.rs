@@ -19,17 +19,17 @@ use robust_common::{max_error_after, rmse_moving, run, shared_broad, Trace};
 
 /// `(scenario, measured RMSE f64, measured RMSE I16F16)`, degrees, recommended preset.
 const MEASURED: [(&str, f64, f64); 11] = [
-    ("still_then_moving", 0.733, 0.733),
-    ("moving_start", 3.538, 3.538),
-    ("acc_gain_offset", 3.385, 3.386),
-    ("gyro_bias_drift", 2.134, 2.133),
-    ("vibration_40hz", 0.667, 0.667),
-    ("fast_spin", 1.192, 1.191),
-    ("rate_50hz", 0.975, 0.975),
-    ("rate_100hz", 0.764, 0.764),
-    ("rate_285hz", 0.695, 0.695),
+    ("still_then_moving", 0.724, 0.724),
+    ("moving_start", 3.541, 3.541),
+    ("acc_gain_offset", 3.365, 3.366),
+    ("gyro_bias_drift", 2.124, 2.124),
+    ("vibration_40hz", 0.665, 0.665),
+    ("fast_spin", 0.880, 0.879),
+    ("rate_50hz", 0.935, 0.935),
+    ("rate_100hz", 0.751, 0.751),
+    ("rate_285hz", 0.693, 0.693),
     ("rate_1000hz", 0.688, 0.688),
-    ("walking", 0.319, 0.319),
+    ("walking", 0.315, 0.315),
 ];
 
 /// The measured value plus the margin of the module doc.
@@ -222,11 +222,11 @@ fn recommended_on_broad() {
     };
     // (trial, f64, I16F16), measured by examples/robust.rs.
     let measured = [
-        ("01", 0.509, 0.509),
-        ("08", 1.660, 1.660),
-        ("24", 0.813, 0.814),
+        ("01", 0.552, 0.552),
+        ("08", 1.864, 1.865),
+        ("24", 0.890, 0.890),
         ("15", 0.805, 0.805),
-        ("28", 1.277, 1.277),
+        ("28", 1.452, 1.452),
     ];
     for (t, (name, m64, m16)) in trials.iter().zip(measured) {
         assert_eq!(t.name, name);
