@@ -272,6 +272,12 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
         }
         match recovered {
             Some(s) => {
+                if s > 30.0 && std::env::var_os("SOAK_DEBUG").is_some() {
+                    eprintln!(
+                        "{name}: slow ({s:.1} s): {cfg:?} at {hz} Hz, class {class}, bias {:?}",
+                        est.gyro_bias().map(|c| c.to_f64())
+                    );
+                }
                 t.recover_worst_s = t.recover_worst_s.max(s);
                 t.recover_max_over_bound = t.recover_max_over_bound.max(s / bound_s);
                 t.recover_max_over_aim = t.recover_max_over_aim.max(s / (3.0 * tau + 1.0));

@@ -268,10 +268,28 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             T::acc_mul_coef(l1, g1.sub_s(f1), self.filter_k),
             T::acc_mul_coef(l2, g2.sub_s(f2), self.filter_k),
         ];
-        let dev = sub3(self.lpf.map(T::from_acc), self.bias());
+        // A float low-pass fed a huge reading can overflow and stay NaN, or take minutes to
+        // come back, which would keep the rest test false: beyond what a sensor reads
+        // (4 g, 64 rad/s) it restarts from the reading instead.
+        if !within(self.lpf.map(T::from_acc), 64) {
+            self.lpf = gyro.map(T::to_acc);
+        }
+        if !within(self.acc_lpf.map(T::from_acc), 4) {
+            if let Some((a, _)) = accel {
+                self.acc_lpf = a.map(T::to_acc);
+            }
+        }
+        let slow = self.lpf.map(T::from_acc);
+        let dev = sub3(slow, self.bias());
         let lim = self.rest_rate.get();
         let [d0, d1, d2] = dev;
-        let still = steady && d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim;
+        let [s0, s1, s2] = slow;
+        // At rest when the low-passed gyro is near the bias estimate, or near zero itself:
+        // the second test lets a wrong estimate (say, after hostile input drove it to its
+        // clamp) be learnt again at rest, where the first alone would never see rest.
+        let near_bias = d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim;
+        let near_zero = s0.abs_s() < lim && s1.abs_s() < lim && s2.abs_s() < lim;
+        let still = steady && (near_bias || near_zero);
         self.still_q16 = if still {
             self.still_q16.saturating_add(k.dt_q16)
         } else {
@@ -337,4 +355,18 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.at_rest = false;
         self.started = false;
     }
+}
+
+/// Every component finite and within ±`limit` (saturating at the type's range; `<=` is
+/// false for NaN).
+#[inline]
+fn within<T: Scalar>(v: [T; 3], limit: i32) -> bool {
+    let mut lim = T::ONE;
+    let mut i = 1;
+    while i < limit {
+        lim = lim.add_s(T::ONE);
+        i += 1;
+    }
+    let [x, y, z] = v;
+    x.abs_s() <= lim && y.abs_s() <= lim && z.abs_s() <= lim
 }
