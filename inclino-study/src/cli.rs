@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::{Arg, ArgAction, ArgMatches, Command};
 
-use crate::data::{self, AccUnit, AxisRemap, GyrUnit, InputSpec, Recording, TruthColumns};
+use crate::data::{self, AccUnit, AxisRemap, Format, GyrUnit, InputSpec, Recording, TruthColumns};
 use crate::report::{self, Outcome};
 use crate::study::{self, Precision};
 
@@ -199,7 +199,9 @@ fn generic_spec(m: &ArgMatches) -> Result<InputSpec, String> {
         (Some(_), Some(_)) => return Err("give --up-cols or --quat-cols, not both".into()),
         (Some(u), None) => TruthColumns::Up(cols(u, "--up-cols")?),
         (None, Some(q)) => TruthColumns::Quaternion(cols(q, "--quat-cols")?),
-        (None, None) => TruthColumns::None,
+        (None, None) => {
+            return Err("generic CSV needs ground truth: give --up-cols or --quat-cols".into())
+        }
     };
     Ok(InputSpec {
         time: get("time-col").unwrap_or("t_s").to_owned(),
@@ -255,13 +257,13 @@ fn inputs(m: &ArgMatches) -> Result<(Vec<Recording>, Vec<String>), String> {
         .to_owned();
     let any_generic = GENERIC_FLAGS.iter().any(|f| m.contains_id(f));
     let spec = match format.as_str() {
-        "broad" => Some(InputSpec::broad()),
-        "generic" => Some(generic_spec(m)?),
+        "broad" => Some(Format::Broad),
+        "generic" => Some(Format::Generic(Box::new(generic_spec(m)?))),
         "auto" => None,
         other => return Err(format!("--format: unknown format {other:?}")),
     };
     let generic = if any_generic && spec.is_none() {
-        Some(generic_spec(m)?)
+        Some(Format::Generic(Box::new(generic_spec(m)?)))
     } else {
         None
     };

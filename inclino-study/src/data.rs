@@ -4,26 +4,16 @@
 //! in g, gyroscope in rad/s, both in the sensor frame after the optional axis mapping, and the
 //! ground-truth "up" direction (a unit vector in the same frame) when the row has one.
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
-/// Standard gravity in m/s² (the conversion BROAD's m/s² readings go through to reach g).
-pub const STANDARD_GRAVITY: f64 = 9.806_65;
-
-/// BROAD's sample rate in Hz (the dataset's `t_s` is sample index / this rate).
-pub const BROAD_RATE_HZ: f64 = 285.714;
+use inclino_data::{finite_cell, TimeOrder};
+pub use inclino_data::{is_broad_header, Error, BROAD_RATE_HZ, STANDARD_GRAVITY};
 
 /// The embedded default recording: rows 7500..=10999 of BROAD trial 08 (see `data/README.md`).
 pub const EMBEDDED_EXCERPT: &str = include_str!("../data/broad_08_excerpt.csv");
 
 /// Name under which the embedded excerpt appears in tables.
 pub const EMBEDDED_NAME: &str = "08_excerpt(embedded)";
-
-/// The columns of a BROAD CSV file, in order.
-pub const BROAD_HEADER: [&str; 15] = [
-    "t_s", "acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z", "gt_qw", "gt_qx", "gt_qy",
-    "gt_qz", "gt_up_x", "gt_up_y", "gt_up_z", "moving",
-];
 
 /// One sample, converted.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,28 +74,6 @@ impl Recording {
     }
 }
 
-/// An input error, naming the file and, where it applies, the line (1-based, header = 1).
-#[derive(Clone, Debug, PartialEq)]
-pub struct DataError {
-    /// The file (or "embedded").
-    pub file: String,
-    /// The 1-based line number, if the error concerns a line.
-    pub line: Option<usize>,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for DataError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "{}:{}: {}", self.file, line, self.message),
-            None => write!(f, "{}: {}", self.file, self.message),
-        }
-    }
-}
-
-impl std::error::Error for DataError {}
-
 /// Unit of the accelerometer columns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AccUnit {
@@ -140,11 +108,9 @@ pub enum GyrUnit {
     },
 }
 
-/// Where the ground truth is, if anywhere.
+/// Where the ground truth is (a recording without it cannot be studied).
 #[derive(Clone, Debug, PartialEq)]
 pub enum TruthColumns {
-    /// No ground truth.
-    None,
     /// An "up" vector in the sensor frame, three columns x, y, z (normalised on reading).
     Up([String; 3]),
     /// A sensor-to-earth quaternion, four columns w, x, y, z (earth z = up).
@@ -213,7 +179,7 @@ impl AxisRemap {
     }
 }
 
-/// How to read a generic CSV file. `InputSpec::broad()` is the BROAD layout.
+/// How to read a generic CSV file (BROAD files are read by `inclino_data`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct InputSpec {
     /// Time column (seconds).
@@ -236,31 +202,14 @@ pub struct InputSpec {
     pub rate_hz: Option<f64>,
 }
 
-fn names<const N: usize>(list: [&str; N]) -> [String; N] {
-    list.map(str::to_owned)
-}
-
-impl InputSpec {
-    /// The BROAD layout (see the dataset's README): m/s², rad/s, `gt_up_*`, `moving`, 285.714 Hz.
-    pub fn broad() -> InputSpec {
-        InputSpec {
-            time: "t_s".into(),
-            acc: names(["acc_x", "acc_y", "acc_z"]),
-            gyr: names(["gyr_x", "gyr_y", "gyr_z"]),
-            truth: TruthColumns::Up(names(["gt_up_x", "gt_up_y", "gt_up_z"])),
-            moving: Some("moving".into()),
-            acc_unit: AccUnit::MetresPerSecondSquared,
-            gyr_unit: GyrUnit::RadPerSecond,
-            remap: AxisRemap::IDENTITY,
-            rate_hz: Some(BROAD_RATE_HZ),
-        }
-    }
-}
-
-/// Whether a header line is the BROAD layout.
-pub fn is_broad_header(header: &str) -> bool {
-    let cols: Vec<&str> = header.trim().split(',').map(str::trim).collect();
-    cols == BROAD_HEADER
+/// How to read a file.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Format {
+    /// BROAD's layout (`inclino_data::read_broad`): m/s², rad/s, `gt_up_*`, `moving`,
+    /// [`BROAD_RATE_HZ`].
+    Broad,
+    /// Another CSV layout, described by the column and unit flags.
+    Generic(Box<InputSpec>),
 }
 
 /// Per-axis reading of a sensor's three cells into physical units.
@@ -277,7 +226,7 @@ impl Reader {
             AccUnit::G => Reader::Scale(1.0),
             AccUnit::MetresPerSecondSquared => Reader::Scale(1.0 / STANDARD_GRAVITY),
             AccUnit::Counts { per_g, bits } => {
-                Reader::Counts(crate::units::channel(bits, per_g, false)?)
+                Reader::Counts(crate::units::channel::<f64>(bits, per_g, false)?)
             }
         })
     }
@@ -286,23 +235,18 @@ impl Reader {
             GyrUnit::RadPerSecond => Reader::Scale(1.0),
             GyrUnit::DegPerSecond => Reader::Scale(std::f64::consts::PI / 180.0),
             GyrUnit::Counts { per_dps, bits } => {
-                Reader::Counts(crate::units::channel(bits, per_dps, true)?)
+                Reader::Counts(crate::units::channel::<f64>(bits, per_dps, true)?)
             }
         })
     }
-    fn read(&self, cell: &str) -> Result<f64, String> {
+    /// The value of a cell (an empty, NaN or infinite cell is an error) and, for counts, the
+    /// count.
+    fn read(&self, cell: &str, column: &str) -> Result<(f64, Option<i32>), String> {
         match self {
-            Reader::Scale(k) => cell
-                .parse::<f64>()
-                .map(|v| if *k == 1.0 { v } else { v * k })
-                .map_err(|_| format!("{cell:?} is not a number")),
-            Reader::Counts(c) => crate::units::convert_cell(c, cell).map(|(v, _)| v),
-        }
-    }
-    fn count(&self, cell: &str) -> Option<i32> {
-        match self {
-            Reader::Scale(_) => None,
-            Reader::Counts(_) => crate::units::parse_count(cell),
+            Reader::Scale(k) => finite_cell(cell, column).map(|v| (v * k, None)),
+            Reader::Counts(c) => crate::units::convert_cell(c, cell)
+                .map(|(v, n)| (v, Some(n)))
+                .map_err(|m| format!("column {column:?}: {m}")),
         }
     }
 }
@@ -327,147 +271,181 @@ fn normalize(v: [f64; 3]) -> Option<[f64; 3]> {
     }
 }
 
-/// Parses CSV text. `file` names the source in error messages.
-pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, DataError> {
-    let err = |line: Option<usize>, message: String| DataError {
-        file: file.to_owned(),
-        line,
-        message,
-    };
-    let mut lines = text.lines().enumerate();
-    let header = loop {
-        match lines.next() {
-            Some((_, l)) if l.trim().is_empty() => continue,
-            Some((i, l)) => break (i + 1, l),
-            None => return Err(err(None, "empty file (no header line)".into())),
-        }
-    };
-    let cols: Vec<&str> = header.1.trim().split(',').map(str::trim).collect();
-    let find = |name: &str| -> Result<usize, DataError> {
-        cols.iter().position(|c| *c == name).ok_or_else(|| {
-            err(
-                Some(header.0),
+/// A unit truth vector, or an error if it has no direction.
+fn unit_truth(v: [f64; 3]) -> Result<[f64; 3], String> {
+    normalize(v).ok_or_else(|| "ground truth has zero or non-finite length".to_string())
+}
+
+/// The recording's name: the file stem.
+fn stem(file: &str) -> String {
+    Path::new(file)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| file.to_owned())
+}
+
+/// The checks every recording must pass before it is studied: at least two rows, and ground
+/// truth on some rows in motion (the error is measured there).
+fn checked(r: Recording) -> Result<Recording, Error> {
+    if r.rows.len() < 2 {
+        return Err(Error::new(
+            &r.source,
+            None,
+            format!("only {} data rows", r.rows.len()),
+        ));
+    }
+    if r.rows_with_truth() == 0 {
+        return Err(Error::new(
+            &r.source,
+            None,
+            "no row has ground truth: nothing to measure the estimate against",
+        ));
+    }
+    if r.moving_rows_with_truth() == 0 {
+        return Err(Error::new(
+            &r.source,
+            None,
+            "no row in motion (moving = 1) has ground truth: the error is measured there",
+        ));
+    }
+    Ok(r)
+}
+
+/// Parses BROAD text through `inclino_data` and converts it: acc to g, `gt_up` normalised.
+pub fn parse_broad(text: &str, file: &str) -> Result<Recording, Error> {
+    let raw = inclino_data::parse_broad(text, file)?;
+    let mut rows = Vec::with_capacity(raw.len());
+    for (i, b) in raw.iter().enumerate() {
+        let up = match b.gt_up {
+            Some(u) => Some(unit_truth(u).map_err(|m| Error::new(file, Some(i as u64 + 2), m))?),
+            None => None,
+        };
+        rows.push(Row {
+            t: b.t_s,
+            acc: b.acc_g(),
+            gyr: b.gyr_rad_s,
+            up,
+            moving: b.moving,
+        });
+    }
+    checked(Recording {
+        name: stem(file),
+        source: file.to_owned(),
+        dt: 1.0 / BROAD_RATE_HZ,
+        rows,
+        pooled: true,
+        raw: None,
+    })
+}
+
+/// Parses CSV text in `format`. `file` names the source in error messages (`FILE:LINE: what`).
+pub fn parse_csv(text: &str, file: &str, format: &Format) -> Result<Recording, Error> {
+    match format {
+        Format::Broad => parse_broad(text, file),
+        Format::Generic(spec) => parse_generic(text, file, spec),
+    }
+}
+
+fn parse_generic(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, Error> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let cols = rdr
+        .headers()
+        .map_err(|e| Error::from_csv(file, &e))?
+        .clone();
+    if cols.is_empty() {
+        return Err(Error::new(file, None, "empty file (no header line)"));
+    }
+    let find = |name: &str| -> Result<usize, Error> {
+        cols.iter().position(|c| c == name).ok_or_else(|| {
+            Error::new(
+                file,
+                Some(1),
                 format!(
                     "header has no column {name:?} (columns: {})",
-                    cols.join(",")
+                    cols.iter().collect::<Vec<_>>().join(",")
                 ),
             )
         })
     };
+    let find3 = |names: &[String; 3]| -> Result<[usize; 3], Error> {
+        Ok([find(&names[0])?, find(&names[1])?, find(&names[2])?])
+    };
     let i_t = find(&spec.time)?;
-    let i_acc = [
-        find(&spec.acc[0])?,
-        find(&spec.acc[1])?,
-        find(&spec.acc[2])?,
-    ];
-    let i_gyr = [
-        find(&spec.gyr[0])?,
-        find(&spec.gyr[1])?,
-        find(&spec.gyr[2])?,
-    ];
+    let i_acc = find3(&spec.acc)?;
+    let i_gyr = find3(&spec.gyr)?;
     let i_truth: Vec<usize> = match &spec.truth {
-        TruthColumns::None => vec![],
         TruthColumns::Up(c) => c.iter().map(|n| find(n)).collect::<Result<_, _>>()?,
         TruthColumns::Quaternion(c) => c.iter().map(|n| find(n)).collect::<Result<_, _>>()?,
     };
-    let i_moving = match &spec.moving {
-        Some(n) => Some(find(n)?),
-        None => None,
-    };
+    let i_moving = spec.moving.as_deref().map(find).transpose()?;
 
-    let acc_reader = Reader::acc(spec.acc_unit).map_err(|m| err(None, m))?;
-    let gyr_reader = Reader::gyr(spec.gyr_unit).map_err(|m| err(None, m))?;
+    let acc_reader = Reader::acc(spec.acc_unit).map_err(|m| Error::new(file, None, m))?;
+    let gyr_reader = Reader::gyr(spec.gyr_unit).map_err(|m| Error::new(file, None, m))?;
     let mut rows = Vec::new();
     let mut acc_counts: Vec<[i32; 3]> = Vec::new();
     let mut gyr_counts: Vec<[i32; 3]> = Vec::new();
-    let mut cells: Vec<&str> = Vec::with_capacity(cols.len());
-    for (i, line) in lines {
-        let lineno = i + 1;
-        if line.trim().is_empty() {
-            continue;
-        }
-        cells.clear();
-        cells.extend(line.split(',').map(str::trim));
-        if cells.len() != cols.len() {
-            return Err(err(
-                Some(lineno),
-                format!("expected {} cells, found {}", cols.len(), cells.len()),
-            ));
-        }
-        let num = |k: usize| -> Result<f64, DataError> {
-            let c = cells[k];
-            c.parse::<f64>().map_err(|_| {
-                err(
-                    Some(lineno),
-                    format!("column {:?}: {c:?} is not a number", cols[k]),
-                )
-            })
-        };
-        let sensor = |reader: &Reader, k: usize| -> Result<f64, DataError> {
-            reader
-                .read(cells[k])
-                .map_err(|m| err(Some(lineno), format!("column {:?}: {m}", cols[k])))
-        };
-        let t = num(i_t)?;
-        let acc = [
-            sensor(&acc_reader, i_acc[0])?,
-            sensor(&acc_reader, i_acc[1])?,
-            sensor(&acc_reader, i_acc[2])?,
-        ];
-        let gyr = [
-            sensor(&gyr_reader, i_gyr[0])?,
-            sensor(&gyr_reader, i_gyr[1])?,
-            sensor(&gyr_reader, i_gyr[2])?,
-        ];
-        // Ground truth: all cells empty = no truth on this row; some empty = malformed.
-        let up = if i_truth.is_empty() {
-            None
-        } else {
-            let empty = i_truth.iter().filter(|&&k| cells[k].is_empty()).count();
-            if empty == i_truth.len() {
-                None
-            } else if empty > 0 {
-                return Err(err(
-                    Some(lineno),
-                    "ground truth is partly empty (all its cells must be filled, or all empty)"
-                        .into(),
-                ));
-            } else {
-                let v: Vec<f64> = i_truth.iter().map(|&k| num(k)).collect::<Result<_, _>>()?;
-                let raw = match spec.truth {
-                    TruthColumns::Quaternion(_) => up_from_quaternion(v[0], v[1], v[2], v[3]),
-                    _ => [v[0], v[1], v[2]],
-                };
-                match normalize(raw) {
-                    Some(u) => Some(spec.remap.apply(u)),
-                    None => {
-                        return Err(err(
-                            Some(lineno),
-                            "ground truth has zero or non-finite length".into(),
-                        ))
+    let mut order = TimeOrder::default();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| Error::from_csv(file, &e))?;
+        let line = rec.position().map(csv::Position::line);
+        let at = |m: String| Error::new(file, line, m);
+        let cell = |k: usize| rec.get(k).unwrap_or("");
+        let t = finite_cell(cell(i_t), &cols[i_t]).map_err(at)?;
+        order.push(t).map_err(at)?;
+        let sensor =
+            |reader: &Reader, idx: [usize; 3]| -> Result<([f64; 3], Option<[i32; 3]>), Error> {
+                let mut v = [0.0; 3];
+                let mut n = [0i32; 3];
+                let mut counted = true;
+                for (j, &k) in idx.iter().enumerate() {
+                    let (x, c) = reader.read(cell(k), &cols[k]).map_err(at)?;
+                    v[j] = x;
+                    match c {
+                        Some(c) => n[j] = c,
+                        None => counted = false,
                     }
                 }
-            }
+                Ok((v, counted.then_some(n)))
+            };
+        let (acc, acc_n) = sensor(&acc_reader, i_acc)?;
+        let (gyr, gyr_n) = sensor(&gyr_reader, i_gyr)?;
+        acc_counts.extend(acc_n);
+        gyr_counts.extend(gyr_n);
+        // Ground truth: all cells empty = no truth on this row; some empty = malformed.
+        let empty = i_truth.iter().filter(|&&k| cell(k).is_empty()).count();
+        let up = if empty == i_truth.len() {
+            None
+        } else if empty > 0 {
+            return Err(at(
+                "ground truth is partly empty (all its cells must be filled, or all empty)".into(),
+            ));
+        } else {
+            let v: Vec<f64> = i_truth
+                .iter()
+                .map(|&k| finite_cell(cell(k), &cols[k]))
+                .collect::<Result<_, _>>()
+                .map_err(at)?;
+            let raw = match spec.truth {
+                TruthColumns::Quaternion(_) => up_from_quaternion(v[0], v[1], v[2], v[3]),
+                TruthColumns::Up(_) => [v[0], v[1], v[2]],
+            };
+            Some(spec.remap.apply(unit_truth(raw).map_err(at)?))
         };
         let moving = match i_moving {
             None => true,
-            Some(k) => match cells[k] {
+            Some(k) => match cell(k) {
                 "1" | "1.0" | "true" => true,
                 "0" | "0.0" | "false" => false,
                 other => {
-                    return Err(err(
-                        Some(lineno),
-                        format!("column {:?}: {other:?} is not 0 or 1", cols[k]),
-                    ))
+                    return Err(at(format!(
+                        "column {:?}: {other:?} is not 0 or 1",
+                        &cols[k]
+                    )))
                 }
             },
         };
-        if let [Some(x), Some(y), Some(z)] = i_acc.map(|k| acc_reader.count(cells[k])) {
-            acc_counts.push([x, y, z]);
-        }
-        if let [Some(x), Some(y), Some(z)] = i_gyr.map(|k| gyr_reader.count(cells[k])) {
-            gyr_counts.push([x, y, z]);
-        }
         rows.push(Row {
             t,
             acc: spec.remap.apply(acc),
@@ -476,31 +454,24 @@ pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, 
             moving,
         });
     }
-    if rows.len() < 2 {
-        return Err(err(None, format!("only {} data rows", rows.len())));
-    }
     let dt = match spec.rate_hz {
         Some(r) if r > 0.0 && r.is_finite() => 1.0 / r,
-        Some(r) => return Err(err(None, format!("sample rate {r} Hz is not positive"))),
+        Some(r) => {
+            return Err(Error::new(
+                file,
+                None,
+                format!("sample rate {r} Hz is not positive"),
+            ))
+        }
         None => {
+            // Time strictly increases (checked above), so the median step is positive.
             let mut d: Vec<f64> = rows.windows(2).map(|w| w[1].t - w[0].t).collect();
             d.sort_by(f64::total_cmp);
-            let median = d[d.len() / 2];
-            if !(median > 0.0 && median.is_finite()) {
-                return Err(err(
-                    None,
-                    format!("median time step {median} s is not positive: give --rate"),
-                ));
-            }
-            median
+            d.get(d.len() / 2).copied().unwrap_or(f64::NAN)
         }
     };
-    let name = Path::new(file)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| file.to_owned());
-    Ok(Recording {
-        name,
+    checked(Recording {
+        name: stem(file),
         source: file.to_owned(),
         dt,
         rows,
@@ -522,32 +493,28 @@ pub fn parse_csv(text: &str, file: &str, spec: &InputSpec) -> Result<Recording, 
     })
 }
 
-/// Reads a file; `spec = None` means: BROAD layout if the header is BROAD's, otherwise an error
+/// Reads a file; `format = None` means: BROAD if the header is BROAD's, otherwise an error
 /// asking for the column flags.
-pub fn read_file(path: &Path, spec: Option<&InputSpec>) -> Result<Recording, DataError> {
+pub fn read_file(path: &Path, format: Option<&Format>) -> Result<Recording, Error> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| DataError {
-        file: file.clone(),
-        line: None,
-        message: format!("cannot read: {e}"),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::new(&file, None, format!("cannot read: {e}")))?;
     let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
-    match spec {
-        Some(s) => parse_csv(&text, &file, s),
-        None if is_broad_header(first) => parse_csv(&text, &file, &InputSpec::broad()),
-        None => Err(DataError {
-            file,
-            line: Some(1),
-            message: "not the BROAD layout: give the generic-CSV flags (--time-col, --acc-cols, \
-                      --gyr-cols, ...)"
-                .into(),
-        }),
+    match format {
+        Some(f) => parse_csv(&text, &file, f),
+        None if is_broad_header(first) => parse_broad(&text, &file),
+        None => Err(Error::new(
+            &file,
+            Some(1),
+            "not the BROAD layout: give the generic-CSV flags (--time-col, --acc-cols, \
+             --gyr-cols, --up-cols or --quat-cols, ...)",
+        )),
     }
 }
 
 /// The embedded excerpt, parsed.
-pub fn embedded() -> Result<Recording, DataError> {
-    let mut r = parse_csv(EMBEDDED_EXCERPT, "embedded", &InputSpec::broad())?;
+pub fn embedded() -> Result<Recording, Error> {
+    let mut r = parse_broad(EMBEDDED_EXCERPT, "embedded")?;
     r.name = EMBEDDED_NAME.into();
     r.source =
         "embedded: inclino-study/data/broad_08_excerpt.csv (BROAD trial 08, rows 7500-10999)"
@@ -556,13 +523,11 @@ pub fn embedded() -> Result<Recording, DataError> {
 }
 
 /// The CSV files of a directory (sorted by name), or the path itself if it is a file.
-pub fn expand_path(path: &Path) -> Result<Vec<PathBuf>, DataError> {
+pub fn expand_path(path: &Path) -> Result<Vec<PathBuf>, Error> {
+    let shown = path.display().to_string();
     if path.is_dir() {
-        let rd = std::fs::read_dir(path).map_err(|e| DataError {
-            file: path.display().to_string(),
-            line: None,
-            message: format!("cannot list directory: {e}"),
-        })?;
+        let rd = std::fs::read_dir(path)
+            .map_err(|e| Error::new(&shown, None, format!("cannot list directory: {e}")))?;
         let mut v: Vec<PathBuf> = rd
             .filter_map(Result::ok)
             .map(|e| e.path())
@@ -573,10 +538,6 @@ pub fn expand_path(path: &Path) -> Result<Vec<PathBuf>, DataError> {
     } else if path.is_file() {
         Ok(vec![path.to_path_buf()])
     } else {
-        Err(DataError {
-            file: path.display().to_string(),
-            line: None,
-            message: "no such file or directory".into(),
-        })
+        Err(Error::new(&shown, None, "no such file or directory"))
     }
 }

@@ -408,11 +408,11 @@ fn run_typed<T: Scalar>(
     };
     // Raw counts, when the recording has them, go through the library's conversion in `T`.
     let raw_acc = match rec.raw.as_ref().and_then(|r| r.acc.as_ref()) {
-        Some((c, per, bits)) => Some((c, crate::units::channel_t::<T>(*bits, *per, false)?)),
+        Some((c, per, bits)) => Some((c, crate::units::channel::<T>(*bits, *per, false)?)),
         None => None,
     };
     let raw_gyr = match rec.raw.as_ref().and_then(|r| r.gyr.as_ref()) {
-        Some((c, per, bits)) => Some((c, crate::units::channel_t::<T>(*bits, *per, true)?)),
+        Some((c, per, bits)) => Some((c, crate::units::channel::<T>(*bits, *per, true)?)),
         None => None,
     };
     let remap = rec.raw.as_ref().map(|r| r.remap);

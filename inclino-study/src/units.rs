@@ -7,7 +7,7 @@ use inclino::Scalar;
 /// A converter to `T` for one signed digital channel of `bits` bits, `per_unit` counts per
 /// unit (counts per g for an accelerometer, per deg/s for a gyroscope), zero offset 0, giving
 /// g (`gyro = false`) or rad/s (`gyro = true`).
-pub fn channel_t<T: Scalar>(bits: u8, per_unit: f64, gyro: bool) -> Result<Converter<T>, String> {
+pub fn channel<T: Scalar>(bits: u8, per_unit: f64, gyro: bool) -> Result<Converter<T>, String> {
     let ch = DigitalChannel {
         bits,
         counts_per_unit: per_unit,
@@ -15,18 +15,6 @@ pub fn channel_t<T: Scalar>(bits: u8, per_unit: f64, gyro: bool) -> Result<Conve
         invert: false,
     };
     Converter::<T>::digital(&ch, if gyro { RAD_PER_DEG } else { G })
-        .map_err(|e| format!("raw-count conversion: {e}"))
-}
-
-/// [`channel_t`] for f64 (used while reading a file, to validate the counts).
-pub fn channel(bits: u8, per_unit: f64, gyro: bool) -> Result<Converter<f64>, String> {
-    let ch = DigitalChannel {
-        bits,
-        counts_per_unit: per_unit,
-        zero_counts: 0.0,
-        invert: false,
-    };
-    Converter::<f64>::digital(&ch, if gyro { RAD_PER_DEG } else { G })
         .map_err(|e| format!("raw-count conversion: {e}"))
 }
 

@@ -224,6 +224,7 @@ fn generic_csv_with_raw_counts_quaternion_truth_and_cost_join() {
             "--gyr-cols",
             "gx,gy,gz",
         ])
+        .args(["--quat-cols", "qw,qx,qy,qz"])
         .args(["--acc-unit", "counts:2048", "--gyr-unit", "counts:16.4"])
         .arg("--cost")
         .arg(tmp.path().join("absent.csv"))

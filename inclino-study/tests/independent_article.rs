@@ -3,10 +3,9 @@
 //! against the inclination RMSEs published in the issue.
 //!
 //! Needs the BROAD trials in `../shared/data/broad` (beside the repository) or in the directory
-//! named by `INCLINO_BROAD_DIR`; without them the test prints that it skipped and passes.
+//! named by `INCLINO_BROAD_DIR`: the tests are ignored by default (`cargo test -- --ignored`
+//! runs them where the trials are).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
-
-use std::path::PathBuf;
 
 /// The issue's published numbers: trial file prefix and inclination RMSE over moving rows (°).
 const PUBLISHED: [(&str, f64); 5] = [
@@ -17,7 +16,8 @@ const PUBLISHED: [(&str, f64); 5] = [
     ("28_", 36.054),
 ];
 
-/// One BROAD row, as read here: acc (any unit), gyro rad/s, truth up, moving.
+/// One BROAD row: acc in m/s² (normalised below, so any unit does), gyro rad/s, truth up,
+/// moving.
 struct Sample {
     acc: [f64; 3],
     gyr: [f64; 3],
@@ -25,52 +25,30 @@ struct Sample {
     moving: bool,
 }
 
-/// Where the BROAD trials are, if present.
-fn broad_dir() -> Option<PathBuf> {
-    let candidates = [
-        std::env::var_os("INCLINO_BROAD_DIR").map(PathBuf::from),
-        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/broad")),
-    ];
-    candidates.into_iter().flatten().find(|p| p.is_dir())
-}
-
-/// The trial file whose name starts with `prefix`.
-fn trial_path(dir: &std::path::Path, prefix: &str) -> PathBuf {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            let n = p.file_name().unwrap().to_string_lossy().into_owned();
-            n.starts_with(prefix) && n.ends_with(".csv")
-        })
-        .collect();
-    v.sort();
-    v.into_iter().next().expect("trial file")
-}
-
-/// A minimal BROAD reader (by header name), separate from the tool's parser.
+/// The shared reader (`inclino_data`, not the tool's conversion): the dataset's units as they are.
 fn read_broad(path: &std::path::Path) -> Vec<Sample> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |n: &str| header.iter().position(|c| *c == n).unwrap();
-    let (ax, gx, ux, mv) = (col("acc_x"), col("gyr_x"), col("gt_up_x"), col("moving"));
-    lines
-        .filter(|l| !l.is_empty())
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            let f = |k: usize| c[k].parse::<f64>().unwrap();
-            let up = if c[ux].is_empty() {
-                None
-            } else {
-                Some([f(ux), f(ux + 1), f(ux + 2)])
-            };
-            Sample {
-                acc: [f(ax), f(ax + 1), f(ax + 2)],
-                gyr: [f(gx), f(gx + 1), f(gx + 2)],
-                up,
-                moving: c[mv] == "1",
-            }
+    inclino_data::read_broad(path)
+        .unwrap()
+        .into_iter()
+        .map(|r| Sample {
+            acc: r.acc_ms2,
+            gyr: r.gyr_rad_s,
+            up: r.gt_up,
+            moving: r.moving,
+        })
+        .collect()
+}
+
+/// The trial files with the published RMSE, or `None` when the shared trials are absent.
+fn trials() -> Vec<(std::path::PathBuf, f64)> {
+    let dir = inclino_data::find_broad_dir().expect("the shared BROAD trials");
+    let paths = inclino_data::shared_trials(&dir).unwrap();
+    paths
+        .into_iter()
+        .zip(PUBLISHED)
+        .map(|(p, (prefix, e))| {
+            assert!(p.file_name().unwrap().to_string_lossy().starts_with(prefix));
+            (p, e)
         })
         .collect()
 }
@@ -132,16 +110,13 @@ fn rmse_moving(samples: &[Sample], est: &[[f64; 3]]) -> f64 {
 }
 
 #[test]
+#[ignore = "needs the shared BROAD trials (../shared/data/broad or INCLINO_BROAD_DIR); run with --ignored"]
 fn independent_article_reproduces_the_published_rmse() {
-    let Some(dir) = broad_dir() else {
-        println!("SKIPPED: BROAD trials not found (../shared/data/broad or INCLINO_BROAD_DIR)");
-        return;
-    };
     let mut failures = Vec::new();
-    for (prefix, expected) in PUBLISHED {
-        let path = trial_path(&dir, prefix);
+    for (path, expected) in trials() {
+        let prefix = path.file_name().unwrap().to_string_lossy().into_owned();
         let samples = read_broad(&path);
-        let est = article_form_a(&samples, 10.0, 1.0 / 285.714, 0.01);
+        let est = article_form_a(&samples, 10.0, inclino_data::BROAD_DT_S, 0.01);
         let got = rmse_moving(&samples, &est);
         println!(
             "{}: independent f64 article RMSE moving = {got:.4} deg (published {expected:.3})",
@@ -157,22 +132,19 @@ fn independent_article_reproduces_the_published_rmse() {
 /// The library's f64 run of the same configuration, through the tool: must agree with the
 /// published numbers to 0.01°, and with the independent implementation row by row (to 1e-8°).
 #[test]
+#[ignore = "needs the shared BROAD trials (../shared/data/broad or INCLINO_BROAD_DIR); run with --ignored"]
 fn library_f64_matches_the_independent_implementation() {
     use inclino_study::study::{run_inclino, Precision, Variant};
-    let Some(dir) = broad_dir() else {
-        println!("SKIPPED: BROAD trials not found (../shared/data/broad or INCLINO_BROAD_DIR)");
-        return;
-    };
     let mut failures = Vec::new();
-    for (prefix, expected) in PUBLISHED {
-        let path = trial_path(&dir, prefix);
+    for (path, expected) in trials() {
+        let prefix = path.file_name().unwrap().to_string_lossy().into_owned();
         let rec = inclino_study::data::read_file(&path, None).unwrap();
         let (stats, _) = run_inclino(&rec, Precision::F64, &Variant::article(), false).unwrap();
         let lib = stats.moving.rms();
 
         // Row by row against the independent implementation.
         let samples = read_broad(&path);
-        let indep = article_form_a(&samples, 10.0, 1.0 / 285.714, 0.01);
+        let indep = article_form_a(&samples, 10.0, inclino_data::BROAD_DT_S, 0.01);
         let config = Variant::article().config();
         let mut est = inclino::Estimator::<f64>::new(&config).unwrap();
         let dt = inclino::TimeStep::<f64>::from_seconds(rec.dt).unwrap();

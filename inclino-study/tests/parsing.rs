@@ -1,9 +1,10 @@
 //! Input handling: BROAD and generic CSV, empty ground-truth cells, malformed rows, units.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+use inclino_data::{is_broad_header, BROAD_RATE_HZ, STANDARD_GRAVITY};
 use inclino_study::data::{
-    embedded, is_broad_header, parse_csv, up_from_quaternion, AccUnit, AxisRemap, GyrUnit,
-    InputSpec, TruthColumns, BROAD_RATE_HZ, STANDARD_GRAVITY,
+    embedded, parse_csv, up_from_quaternion, AccUnit, AxisRemap, Format, GyrUnit, InputSpec,
+    TruthColumns,
 };
 
 const HEADER: &str = "t_s,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,gt_qw,gt_qx,gt_qy,gt_qz,gt_up_x,gt_up_y,gt_up_z,moving";
@@ -26,7 +27,7 @@ fn broad_rows_with_empty_truth_cells() {
         "0.007000,0,0,19.6133,0,0,0.3,1,0,0,0,0,0,2,1",
     ]);
     assert!(is_broad_header(HEADER));
-    let r = parse_csv(&text, "x.csv", &InputSpec::broad()).unwrap();
+    let r = parse_csv(&text, "x.csv", &Format::Broad).unwrap();
     assert_eq!(r.rows.len(), 3);
     assert_eq!(r.rows_with_truth(), 2);
     assert_eq!(r.moving_rows_with_truth(), 1);
@@ -55,18 +56,25 @@ fn malformed_rows_name_the_file_and_line() {
         ("0.007000,0,0,9.8,0,0,0,1,0,0,0,0,0,0,1", "zero"),
     ];
     for (bad, what) in cases {
-        let text = broad(&[good, good, bad, good]);
-        let e = parse_csv(&text, "trial.csv", &InputSpec::broad()).unwrap_err();
+        let (second, last) = (
+            good.replacen("0.000000", "0.003500", 1),
+            good.replacen("0.000000", "9", 1),
+        );
+        let text = broad(&[good, &second, bad, &last]);
+        let e = parse_csv(&text, "trial.csv", &Format::Broad).unwrap_err();
         assert_eq!(e.file, "trial.csv");
         assert_eq!(e.line, Some(4), "{e}");
         let shown = e.to_string();
         assert!(shown.starts_with("trial.csv:4: "), "{shown}");
         assert!(shown.contains(what), "{shown} should mention {what}");
     }
-    // A missing column is reported on the header line.
-    let e = parse_csv("t_s,acc_x\n0,1\n0,1\n", "h.csv", &InputSpec::broad()).unwrap_err();
+    // A header that is not BROAD's is reported on the header line.
+    let e = parse_csv("t_s,acc_x\n0,1\n0,1\n", "h.csv", &Format::Broad).unwrap_err();
     assert_eq!(e.line, Some(1));
-    assert!(e.to_string().contains("\"acc_y\""), "{e}");
+    assert!(
+        e.to_string().starts_with("h.csv:1: not BROAD's header"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -93,6 +101,7 @@ fn generic_csv_with_quaternion_counts_and_axis_map() {
         remap: AxisRemap::parse("y,-x,z").unwrap(),
         rate_hz: None,
     };
+    let spec = Format::Generic(Box::new(spec));
     let r = parse_csv(text, "g.csv", &spec).unwrap();
     assert_eq!(r.rows.len(), 3);
     assert!((r.dt - 0.01).abs() < 1e-12, "dt from the median step");
@@ -120,7 +129,7 @@ fn generic_csv_with_quaternion_counts_and_axis_map() {
         ([0, 1024, 2048], 2048.0, 16)
     );
     assert_eq!(raw.gyr.as_ref().unwrap().0[2], [0, -328, 0]);
-    let q = inclino_study::units::channel_t::<fixed::types::I16F16>(16, 2048.0, false).unwrap();
+    let q = inclino_study::units::channel::<fixed::types::I16F16>(16, 2048.0, false).unwrap();
     assert_eq!(q.convert_clamped(1024), fixed::types::I16F16::from_num(0.5));
 
     // A count beyond 16 bits is an error naming the line.
@@ -155,4 +164,80 @@ fn the_embedded_excerpt_is_what_its_readme_says() {
         .flat_map(|x| x.gyr)
         .fold(0.0f64, |m, v| m.max(v.abs()));
     assert!((gmax - 11.1643).abs() < 1e-4, "{gmax}");
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_silent_number() {
+    let good = "0.000000,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1";
+    let next = "0.003500,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1";
+    // BROAD: a NaN or empty sensor cell, time going backwards or repeating: FILE:LINE.
+    for (bad, what) in [
+        (
+            "0.007,0,0,NaN,0,0,0,1,0,0,0,0,0,1,1",
+            "\"acc_z\": NaN is not a finite number",
+        ),
+        (
+            "0.007,0,0,9.8,,0,0,1,0,0,0,0,0,1,1",
+            "\"gyr_x\": empty cell",
+        ),
+        ("0.0035,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1", "repeats"),
+        ("0.001,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1", "backwards"),
+    ] {
+        let e = parse_csv(&broad(&[good, next, bad]), "b.csv", &Format::Broad).unwrap_err();
+        assert!(e.to_string().starts_with("b.csv:4: "), "{e}");
+        assert!(e.to_string().contains(what), "{e} should say {what}");
+    }
+    // A recording without truth, or without truth while moving, cannot be studied.
+    let no_truth = broad(&[
+        "0.000000,0,0,9.8,0,0,0,,,,,,,,1",
+        "0.003500,0,0,9.8,0,0,0,,,,,,,,1",
+    ]);
+    let e = parse_csv(&no_truth, "n.csv", &Format::Broad).unwrap_err();
+    assert_eq!(e.line, None);
+    assert!(
+        e.to_string().starts_with("n.csv: no row has ground truth"),
+        "{e}"
+    );
+    let at_rest = broad(&[
+        good.replace(",1,1", ",1,0").as_str(),
+        next.replace(",1,1", ",1,0").as_str(),
+    ]);
+    let e = parse_csv(&at_rest, "r.csv", &Format::Broad).unwrap_err();
+    assert!(e.to_string().contains("no row in motion"), "{e}");
+
+    // Generic CSV: the same checks through the column flags.
+    let spec = Format::Generic(Box::new(InputSpec {
+        time: "t".into(),
+        acc: ["ax", "ay", "az"].map(String::from),
+        gyr: ["gx", "gy", "gz"].map(String::from),
+        truth: TruthColumns::Up(["ux", "uy", "uz"].map(String::from)),
+        moving: None,
+        acc_unit: AccUnit::G,
+        gyr_unit: GyrUnit::RadPerSecond,
+        remap: AxisRemap::IDENTITY,
+        rate_hz: None,
+    }));
+    let head = "t,ax,ay,az,gx,gy,gz,ux,uy,uz\n0,0,0,1,0,0,0,0,0,1\n0.01,0,0,1,0,0,0,0,0,1\n";
+    assert!(parse_csv(head, "g.csv", &spec).is_ok());
+    for (bad, what) in [
+        (
+            "0.02,0,0,nan,0,0,0,0,0,1",
+            "\"az\": \"nan\" is not a finite number",
+        ),
+        ("0.02,0,0,1,0,,0,0,0,1", "\"gy\": empty cell"),
+        ("0.01,0,0,1,0,0,0,0,0,1", "repeats"),
+        ("0.005,0,0,1,0,0,0,0,0,1", "backwards"),
+        ("0.02,0,0,1,0,0,0,0,inf,1", "\"uy\""),
+    ] {
+        let e = parse_csv(&format!("{head}{bad}\n"), "g.csv", &spec).unwrap_err();
+        assert!(e.to_string().starts_with("g.csv:4: "), "{e}");
+        assert!(e.to_string().contains(what), "{e} should say {what}");
+    }
+    let e = parse_csv(
+        "t,ax,ay,az,gx,gy,gz,ux,uy,uz\n0,0,0,1,0,0,0,,,\n0.01,0,0,1,0,0,0,,,\n",
+        "g.csv",
+        &spec,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("no row has ground truth"), "{e}");
 }

@@ -1,0 +1,206 @@
+//! BROAD's CSV layout (see the shared data's README): reading and checking it.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::{Error, TimeOrder, BROAD_HEADER, BROAD_TRIALS, STANDARD_GRAVITY};
+
+/// One row of a BROAD CSV file, in the dataset's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BroadRow {
+    /// Time in s (sample index / [`crate::BROAD_RATE_HZ`]).
+    pub t_s: f64,
+    /// Specific force in m/s², sensor frame (about +9.8 on the axis pointing up).
+    pub acc_ms2: [f64; 3],
+    /// Angular rate in rad/s, sensor frame, right-handed, raw (with its rest bias).
+    pub gyr_rad_s: [f64; 3],
+    /// Ground-truth orientation, sensor-to-earth (ENU), w first; `None` where the markers
+    /// were hidden.
+    pub gt_quat: Option<[f64; 4]>,
+    /// Earth "up" in the sensor frame, from that quaternion; `None` where the markers were
+    /// hidden.
+    pub gt_up: Option<[f64; 3]>,
+    /// Whether the row belongs to a motion phase (where BROAD scores errors).
+    pub moving: bool,
+}
+
+impl BroadRow {
+    /// The accelerometer in g ([`BroadRow::acc_ms2`] / [`STANDARD_GRAVITY`]).
+    pub fn acc_g(&self) -> [f64; 3] {
+        self.acc_ms2.map(|a| a / STANDARD_GRAVITY)
+    }
+}
+
+/// A row as the file holds it; every cell may be empty, and what must not be is checked after.
+#[derive(Deserialize)]
+struct RawRow {
+    t_s: Option<f64>,
+    acc_x: Option<f64>,
+    acc_y: Option<f64>,
+    acc_z: Option<f64>,
+    gyr_x: Option<f64>,
+    gyr_y: Option<f64>,
+    gyr_z: Option<f64>,
+    gt_qw: Option<f64>,
+    gt_qx: Option<f64>,
+    gt_qy: Option<f64>,
+    gt_qz: Option<f64>,
+    gt_up_x: Option<f64>,
+    gt_up_y: Option<f64>,
+    gt_up_z: Option<f64>,
+    moving: Option<f64>,
+}
+
+/// A cell that must hold a finite number.
+fn required(v: Option<f64>, column: &str) -> Result<f64, String> {
+    match v {
+        None => Err(format!("column {column:?}: empty cell")),
+        Some(x) if !x.is_finite() => Err(format!("column {column:?}: {x} is not a finite number")),
+        Some(x) => Ok(x),
+    }
+}
+
+/// A group of cells that are all filled (finite) or all empty.
+fn group<const N: usize>(cells: [Option<f64>; N], what: &str) -> Result<Option<[f64; N]>, String> {
+    if cells.iter().all(Option::is_none) {
+        return Ok(None);
+    }
+    let mut out = [0.0; N];
+    for (o, c) in out.iter_mut().zip(cells) {
+        match c {
+            Some(x) if x.is_finite() => *o = x,
+            Some(x) => return Err(format!("{what}: {x} is not a finite number")),
+            None => {
+                return Err(format!(
+                    "{what} is partly empty (all its cells must be filled, or all empty)"
+                ))
+            }
+        }
+    }
+    Ok(Some(out))
+}
+
+impl RawRow {
+    fn check(self) -> Result<BroadRow, String> {
+        let moving = match self.moving {
+            Some(1.0) => true,
+            Some(0.0) => false,
+            Some(m) => return Err(format!("column \"moving\": {m} is not 0 or 1")),
+            None => return Err("column \"moving\": empty cell".into()),
+        };
+        Ok(BroadRow {
+            t_s: required(self.t_s, "t_s")?,
+            acc_ms2: [
+                required(self.acc_x, "acc_x")?,
+                required(self.acc_y, "acc_y")?,
+                required(self.acc_z, "acc_z")?,
+            ],
+            gyr_rad_s: [
+                required(self.gyr_x, "gyr_x")?,
+                required(self.gyr_y, "gyr_y")?,
+                required(self.gyr_z, "gyr_z")?,
+            ],
+            gt_quat: group(
+                [self.gt_qw, self.gt_qx, self.gt_qy, self.gt_qz],
+                "ground-truth quaternion (gt_q*)",
+            )?,
+            gt_up: group(
+                [self.gt_up_x, self.gt_up_y, self.gt_up_z],
+                "ground-truth up (gt_up_*)",
+            )?,
+            moving,
+        })
+    }
+}
+
+/// Whether a header line is BROAD's layout.
+pub fn is_broad_header(header: &str) -> bool {
+    header
+        .trim()
+        .split(',')
+        .map(str::trim)
+        .eq(BROAD_HEADER.iter().copied())
+}
+
+/// Reads BROAD CSV from `reader`; `file` names it in errors. Checks that the header is BROAD's,
+/// that every row has its 15 cells, that time and the sensor cells are finite numbers, that time
+/// strictly increases, that each ground-truth group is filled or empty as a whole, and that
+/// `moving` is 0 or 1. The first problem is returned as `FILE:LINE: what`.
+pub fn read_broad_from<R: Read>(reader: R, file: &str) -> Result<Vec<BroadRow>, Error> {
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header = r.headers().map_err(|e| Error::from_csv(file, &e))?.clone();
+    if !header.iter().eq(BROAD_HEADER.iter().copied()) {
+        return Err(Error::new(
+            file,
+            Some(1),
+            format!(
+                "not BROAD's header: expected {:?}, found {:?}",
+                BROAD_HEADER.join(","),
+                header.iter().collect::<Vec<_>>().join(",")
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    let mut order = TimeOrder::default();
+    for rec in r.deserialize::<RawRow>() {
+        let raw = rec.map_err(|e| {
+            let mut err = Error::from_csv(file, &e);
+            if let csv::ErrorKind::Deserialize { err: d, .. } = e.kind() {
+                if let Some(col) = d.field().and_then(|k| BROAD_HEADER.get(k as usize)) {
+                    err.message = format!("column {col:?}: {}", d.kind());
+                }
+            }
+            err
+        })?;
+        let line = Some(rows.len() as u64 + 2);
+        let row = raw.check().map_err(|m| Error::new(file, line, m))?;
+        order.push(row.t_s).map_err(|m| Error::new(file, line, m))?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// [`read_broad_from`] on text (an embedded excerpt, say).
+pub fn parse_broad(text: &str, file: &str) -> Result<Vec<BroadRow>, Error> {
+    read_broad_from(text.as_bytes(), file)
+}
+
+/// [`read_broad_from`] on a file; errors name it as `path` shows.
+pub fn read_broad(path: &Path) -> Result<Vec<BroadRow>, Error> {
+    let file = path.display().to_string();
+    let f = std::fs::File::open(path)
+        .map_err(|e| Error::new(&file, None, format!("cannot read: {e}")))?;
+    read_broad_from(std::io::BufReader::new(f), &file)
+}
+
+/// Where the shared BROAD trials are: the directory named by the environment variable
+/// `INCLINO_BROAD_DIR` if set, else `shared/data/broad` beside the workspace, else
+/// `../shared/data/broad` from the current directory; `None` if none of them is a directory.
+pub fn find_broad_dir() -> Option<PathBuf> {
+    let candidates = [
+        std::env::var_os("INCLINO_BROAD_DIR").map(PathBuf::from),
+        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/broad")),
+        std::env::current_dir()
+            .ok()
+            .map(|d| d.join("../shared/data/broad")),
+    ];
+    candidates.into_iter().flatten().find(|p| p.is_dir())
+}
+
+/// The paths of the five shared trials ([`BROAD_TRIALS`]) in `dir`; an error names the first
+/// one missing.
+pub fn shared_trials(dir: &Path) -> Result<[PathBuf; 5], Error> {
+    let paths = BROAD_TRIALS.map(|n| dir.join(n));
+    match paths.iter().find(|p| !p.is_file()) {
+        Some(p) => Err(Error::new(
+            &p.display().to_string(),
+            None,
+            "shared BROAD trial not found",
+        )),
+        None => Ok(paths),
+    }
+}
