@@ -400,8 +400,8 @@ pub fn main(args: &[String]) -> Result<(), String> {
         Some(list) => {
             let mut v = vec![Precision::F64];
             for p in list.split(',') {
-                let p =
-                    Precision::parse(p).ok_or_else(|| format!("--precisions: unknown {p:?}"))?;
+                let p = crate::configs::parse_precision(p)
+                    .ok_or_else(|| format!("--precisions: unknown {p:?}"))?;
                 if !v.contains(&p) {
                     v.push(p);
                 }
@@ -449,7 +449,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         jobs.len()
     );
     let start = Instant::now();
-    let results = study::run_all(&recs, &jobs, threads);
+    let results = study::run_all(&recs, &jobs, threads).map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
     eprintln!("done in {seconds:.1} s");
 

@@ -3,6 +3,7 @@
 //! library part exists so the tests can reach the parsing and the metrics.
 
 pub mod cli;
+pub mod configs;
 pub mod data;
 pub mod metrics;
 pub mod output;

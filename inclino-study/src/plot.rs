@@ -5,9 +5,10 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use crate::configs::{Precision, Variant, W_SWEEP};
 use crate::peers::Peer;
 use crate::report::{find, Outcome, POOLED};
-use crate::study::{Method, Precision, Series, Variant, W_SWEEP};
+use crate::study::{Method, Series};
 
 /// File name of the error-over-time plot of a recording.
 pub fn time_plot_name(trial: &str) -> String {

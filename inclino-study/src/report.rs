@@ -3,10 +3,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::configs::{Precision, Variant, TAU_SWEEP, W_SWEEP};
 use crate::data::Recording;
 use crate::metrics::RunStats;
-use crate::study::{JobResult, Method, Precision, Variant, TAU_SWEEP, W_SWEEP};
-use inclino::Form;
+use crate::study::{JobResult, Method};
 
 /// The header of `results.csv` (fixed by issue 5).
 pub const CSV_HEADER: &str = "trial,precision,form,options,rmse_moving_deg,max_moving_deg,rmse_all_deg,dev_vs_f64_rms_deg,dev_vs_f64_max_deg,fallback_steps";
@@ -277,7 +277,7 @@ fn precisions_in(o: &Outcome) -> Vec<Precision> {
 fn headline_variants() -> [Variant; 3] {
     [
         Variant::article(),
-        Variant::article().with_form(Form::CotSec),
+        Variant::article_cotsec(),
         Variant::rotation_tuned(),
     ]
 }
@@ -324,7 +324,7 @@ pub fn best_tau(lines: &[Line], trial: &str, p: Precision) -> Option<(f64, f64)>
         lines,
         trial,
         p,
-        TAU_SWEEP.map(|t| (t, crate::study::rotation_plain().with_tau(t))),
+        TAU_SWEEP.map(|t| (t, Variant::rotation_plain().with_tau(t))),
     )
 }
 
@@ -463,13 +463,16 @@ fn cost_rows(o: &Outcome, trial: &str) -> (Vec<Vec<String>>, usize) {
     let mut skipped = 0;
     for c in &o.cost.rows {
         let mode = c[2].as_str();
-        let precision = c[1].split('+').next().and_then(Precision::parse);
+        let precision = c[1]
+            .split('+')
+            .next()
+            .and_then(crate::configs::parse_precision);
         let variant = if mode.contains("Config::rotation()") {
             Some(Variant::rotation_tuned())
         } else if mode.eq_ignore_ascii_case("rotation") {
-            Some(crate::study::rotation_plain())
+            Some(Variant::rotation_plain())
         } else if mode.contains("CotSec") {
-            Some(Variant::article().with_form(Form::CotSec))
+            Some(Variant::article_cotsec())
         } else if mode.contains("SinTan") {
             Some(Variant::article())
         } else {
@@ -554,7 +557,7 @@ fn summary(s: &mut String, o: &Outcome) {
         }
     }
     for p in precisions_in(o) {
-        let r = crate::study::rotation_plain();
+        let r = Variant::rotation_plain();
         push(
             format!("inclino {}", p.name()),
             format!("mode=rotation {}", r.options()),
@@ -699,7 +702,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
             .collect::<Vec<_>>()
             .join(", "),
         W_SWEEP.map(|w| w.to_string()).join(", "),
-        crate::study::TAU_SWEEP.map(|w| w.to_string()).join(", "),
+        TAU_SWEEP.map(|w| w.to_string()).join(", "),
         if o.recs.iter().any(|r| !r.pooled) {
             "except the embedded excerpt (it is part of trial 08, already counted)"
         } else {
@@ -841,7 +844,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
     );
     let mut rows = Vec::new();
     for p in precisions_in(o) {
-        for v in crate::study::grid() {
+        for v in crate::configs::grid() {
             let m = Method::Inclino(p, v);
             let mut r = vec![p.name().to_string(), v.form_label().into(), v.options()];
             r.extend(metric_cells(find(&o.lines, &opt_trial, &m)));
@@ -949,7 +952,7 @@ pub fn markdown(o: &Outcome, plots_rel: Option<&str>) -> String {
                 let l = find(
                     &o.lines,
                     t,
-                    &Method::Inclino(Precision::F64, crate::study::rotation_plain().with_tau(tau)),
+                    &Method::Inclino(Precision::F64, Variant::rotation_plain().with_tau(tau)),
                 );
                 r.push(match l.map(|l| &l.stats) {
                     Some(Ok(st)) => cell(st.moving.rms(), 3),

@@ -145,17 +145,20 @@ fn library_f64_matches_the_independent_implementation() {
         // Row by row against the independent implementation.
         let samples = read_broad(&path);
         let indep = article_form_a(&samples, 10.0, inclino_data::BROAD_DT_S, 0.01);
-        let config = Variant::article().config();
-        let mut est = inclino::Estimator::<f64>::new(&config).unwrap();
-        let dt = inclino::TimeStep::<f64>::from_seconds(rec.dt).unwrap();
         let mut worst: (f64, usize) = (0.0, 0);
-        for (i, (row, ind)) in rec.rows.iter().zip(&indep).enumerate() {
-            let out = est.update(row.acc, row.gyr, &dt);
-            let d = inclino_study::metrics::angle_deg(out.rest, *ind);
-            if d > worst.0 {
-                worst = (d, i);
-            }
-        }
+        inclino_study::configs::run(
+            &rec,
+            Precision::F64,
+            &Variant::article(),
+            false,
+            |i, step| {
+                let d = inclino_study::metrics::angle_deg(step.rest, indep[i]);
+                if d > worst.0 {
+                    worst = (d, i);
+                }
+            },
+        )
+        .unwrap();
         println!(
             "{prefix}: library f64 RMSE moving = {lib:.4} deg (published {expected:.3}); \
              largest per-row angle to the independent run {:.3e} deg at row {}",
