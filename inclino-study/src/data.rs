@@ -216,6 +216,9 @@ pub enum Format {
 enum Reader {
     /// A float cell times a scale.
     Scale(f64),
+    /// A float cell divided by a number of units (m/s² by standard gravity, as every reader of
+    /// BROAD does).
+    Per(f64),
     /// Integer counts through the library's converter.
     Counts(inclino::units::Converter<f64>),
 }
@@ -224,7 +227,7 @@ impl Reader {
     fn acc(unit: AccUnit) -> Result<Reader, String> {
         Ok(match unit {
             AccUnit::G => Reader::Scale(1.0),
-            AccUnit::MetresPerSecondSquared => Reader::Scale(1.0 / STANDARD_GRAVITY),
+            AccUnit::MetresPerSecondSquared => Reader::Per(STANDARD_GRAVITY),
             AccUnit::Counts { per_g, bits } => {
                 Reader::Counts(crate::units::channel::<f64>(bits, per_g, false)?)
             }
@@ -244,6 +247,7 @@ impl Reader {
     fn read(&self, cell: &str, column: &str) -> Result<(f64, Option<i32>), String> {
         match self {
             Reader::Scale(k) => finite_cell(cell, column).map(|v| (v * k, None)),
+            Reader::Per(k) => finite_cell(cell, column).map(|v| (v / k, None)),
             Reader::Counts(c) => crate::units::convert_cell(c, cell)
                 .map(|(v, n)| (v, Some(n)))
                 .map_err(|m| format!("column {column:?}: {m}")),

@@ -4,8 +4,10 @@
 
 pub mod cli;
 pub mod configs;
+pub mod cost;
 pub mod data;
 pub mod metrics;
+pub mod model;
 pub mod output;
 pub mod peers;
 pub mod plot;

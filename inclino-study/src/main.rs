@@ -1,9 +1,12 @@
 //! `inclino-study`: see `inclino_study::cli` and `--help`.
 
+use clap::Parser;
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if let Err(e) = inclino_study::cli::main(&args) {
-        eprintln!("error: {e}");
+    let argv: Vec<String> = std::env::args().collect();
+    let args = inclino_study::cli::Args::parse();
+    if let Err(e) = inclino_study::cli::run(args, &argv) {
+        eprintln!("error: {e:#}");
         std::process::exit(2);
     }
 }

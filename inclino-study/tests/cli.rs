@@ -163,7 +163,7 @@ fn generic_csv_with_raw_counts_quaternion_truth_and_cost_join() {
     std::fs::write(
         &cost,
         "chip,precision,mode,metric,per_step,flash_bytes,ram_bytes\n\
-         cortex-m0,I16F16,SinTan,cycles,1234,5678,90\n\
+         cortex-m0,I16F16,article SinTan,cycles,1234,5678,90\n\
          cortex-m0,I16F16,prim: Scalar::atan2,cycles,99,,\n",
     )
     .unwrap();
@@ -206,33 +206,145 @@ fn generic_csv_with_raw_counts_quaternion_truth_and_cost_join() {
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
-        md.contains("| cortex-m0 | I16F16 | SinTan | cycles | 1234 | 5678 | 90 |"),
+        md.contains("| cortex-m0 | I16F16 | article SinTan | cycles | 1,234 | 5,678 | 90 |"),
         "{md}"
     );
 
-    // Without a cost table the report says so.
-    let out2 = tmp.path().join("out2");
+    // The choice per chip is the report's last section, with the one chip of this table.
+    let last = md.rsplit("\n## ").next().unwrap();
+    assert!(last.starts_with("Which precision on which chip"), "{last}");
+    assert!(
+        last.contains("| Cortex-M0 | **I16F16 article SinTan** | 1,234 cycles"),
+        "{last}"
+    );
+
+    // A cost table named with --cost must exist; a malformed one is an error naming its line.
+    for (name, text, want) in [
+        ("absent.csv", None, "absent.csv: cannot read"),
+        (
+            "short.csv",
+            Some("chip,precision,mode,metric,per_step,flash_bytes,ram_bytes\ncortex-m0,f32,rotation,cycles,12\n"),
+            "short.csv:2: expected 7 cells, found 5",
+        ),
+        (
+            "header.csv",
+            Some("chip,cycles\ncortex-m0,12\n"),
+            "header.csv:1: unexpected header",
+        ),
+    ] {
+        let path = tmp.path().join(name);
+        if let Some(t) = text {
+            std::fs::write(&path, t).unwrap();
+        }
+        let o = tool()
+            .args(["--no-embedded", "--precisions", "f32"])
+            .arg("--data")
+            .arg(&data)
+            .args(["--time-col", "time", "--acc-cols", "ax,ay,az", "--gyr-cols", "gx,gy,gz"])
+            .args(["--quat-cols", "qw,qx,qy,qz"])
+            .args(["--acc-unit", "counts:2048", "--gyr-unit", "counts:16.4"])
+            .arg("--cost")
+            .arg(&path)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("{}", tmp.path().join(want).display())), "{err} should say {want}");
+    }
+}
+
+/// Runs the tool on one BROAD file and returns (exit code, stderr).
+fn run_on(text: &str) -> (Option<i32>, String, String) {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("rec.csv");
+    std::fs::write(&path, text).unwrap();
     let o = tool()
-        .args(["--no-embedded", "--precisions", "f32"])
-        .arg("--data")
-        .arg(&data)
-        .args([
-            "--time-col",
-            "time",
-            "--acc-cols",
-            "ax,ay,az",
-            "--gyr-cols",
-            "gx,gy,gz",
-        ])
-        .args(["--quat-cols", "qw,qx,qy,qz"])
-        .args(["--acc-unit", "counts:2048", "--gyr-unit", "counts:16.4"])
-        .arg("--cost")
-        .arg(tmp.path().join("absent.csv"))
-        .arg("--out")
-        .arg(&out2)
+        .args(["--no-embedded", "--precisions", "f32", "--data"])
+        .arg(&path)
         .output()
         .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).replace(&path.display().to_string(), "FILE");
+    (
+        o.status.code(),
+        err,
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+    )
+}
+
+#[test]
+fn bad_input_exits_non_zero_naming_file_and_line() {
+    let good = [
+        "0.000000,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1",
+        "0.003500,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1",
+    ];
+    let cases = [
+        (
+            "0.007,0,0,NaN,0,0,0,1,0,0,0,0,0,1,1",
+            "FILE:4: column \"acc_z\": NaN is not a finite number",
+        ),
+        (
+            "0.007,0,0,9.8,0,,0,1,0,0,0,0,0,1,1",
+            "FILE:4: column \"gyr_y\": empty cell",
+        ),
+        (
+            "0.0035,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1",
+            "FILE:4: time 0.0035 s repeats",
+        ),
+        (
+            "0.001,0,0,9.8,0,0,0,1,0,0,0,0,0,1,1",
+            "FILE:4: time goes backwards",
+        ),
+    ];
+    for (bad, want) in cases {
+        let (code, err, out) = run_on(&format!("{HEADER}\n{}\n{}\n{bad}\n", good[0], good[1]));
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains(want), "{err:?} should say {want:?}");
+        assert!(out.is_empty(), "nothing on stdout: {out}");
+    }
+    // A recording without ground truth stops the run too (it used to print "–" everywhere).
+    let (code, err, _) = run_on(&format!(
+        "{HEADER}\n0,0,0,9.8,0,0,0,,,,,,,,1\n0.0035,0,0,9.8,0,0,0,,,,,,,,1\n"
+    ));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("FILE: no row has ground truth"), "{err}");
+}
+
+#[test]
+fn version_and_help_succeed() {
+    let o = tool().arg("--version").output().unwrap();
     assert!(o.status.success());
-    let md = std::fs::read_to_string(out2.join("report.md")).unwrap();
-    assert!(md.contains("No cost data"), "{md}");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        format!("inclino-study {}", env!("CARGO_PKG_VERSION"))
+    );
+    let o = tool().arg("--help").output().unwrap();
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "--data",
+        "--no-embedded",
+        "--no-shared",
+        "--out",
+        "--report",
+        "--precisions",
+        "--threads",
+        "--cost",
+        "--full",
+        "--format",
+        "--time-col",
+        "--acc-cols",
+        "--gyr-cols",
+        "--up-cols",
+        "--quat-cols",
+        "--moving-col",
+        "--acc-unit",
+        "--gyr-unit",
+        "--count-bits",
+        "--axis-map",
+        "--rate",
+    ] {
+        assert!(help.contains(flag), "--help should list {flag}");
+    }
+    let o = tool().args(["--precisions", "f16"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
 }
