@@ -47,12 +47,13 @@ fn precision_color(p: Precision) -> RGBColor {
     PALETTE[k % PALETTE.len()]
 }
 
+/// Peer colours, apart from the precisions' (the first seven of the palette).
 fn peer_color(p: &Peer) -> RGBColor {
     match p {
-        Peer::Madgwick { .. } => RGBColor(148, 103, 189),
+        Peer::Madgwick { .. } => RGBColor(128, 0, 0),
         Peer::Mahony { .. } => RGBColor(23, 190, 207),
         Peer::AccelOnly => RGBColor(160, 160, 160),
-        Peer::GyroOnly => RGBColor(140, 86, 75),
+        Peer::GyroOnly => RGBColor(0, 0, 0),
     }
 }
 

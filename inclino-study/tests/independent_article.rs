@@ -1,13 +1,13 @@
-//! An independent f64 implementation of the article's estimator (issue 5's cross-check), written
-//! from /work/shared/reference/algorithm.md without the library or the tool's code, checked
-//! against the inclination RMSEs published in the issue.
+//! An independent f64 implementation of the article's estimator, written from the article's
+//! description of the algorithm without the library or the tool's code, checked against the
+//! inclination RMSEs published for the five shared BROAD trials.
 //!
 //! Needs the BROAD trials in `../shared/data/broad` (beside the repository) or in the directory
 //! named by `INCLINO_BROAD_DIR`: the tests are ignored by default (`cargo test -- --ignored`
 //! runs them where the trials are).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-/// The issue's published numbers: trial file prefix and inclination RMSE over moving rows (°).
+/// The published numbers: trial file prefix and inclination RMSE over moving rows (°).
 const PUBLISHED: [(&str, f64); 5] = [
     ("01_", 5.129),
     ("08_", 18.297),
