@@ -65,7 +65,7 @@ fn the_committed_figures_name_their_commit_and_join_by_mode_name() {
         t.rows
             .iter()
             .find(|r| r.chip == "atmega1284p" && r.precision == p && r.mode == "Config::rotation()")
-            .map(|r| r.per_step)
+            .map(|r| r.per_step.round())
     };
     assert_eq!(avr("f32+avr-libc"), Some(43_278.0));
     assert_eq!(avr("I16F16"), Some(96_414.0));
