@@ -179,7 +179,8 @@ pub fn read_broad(path: &Path) -> Result<Vec<BroadRow>, Error> {
 
 /// Where the shared BROAD trials are: the directory named by the environment variable
 /// `INCLINO_BROAD_DIR` if set, else `shared/data/broad` beside the workspace, else
-/// `../shared/data/broad` from the current directory; `None` if none of them is a directory.
+/// `../shared/data/broad` from the current directory (canonicalised); `None` if none of them is
+/// a directory.
 pub fn find_broad_dir() -> Option<PathBuf> {
     let candidates = [
         std::env::var_os("INCLINO_BROAD_DIR").map(PathBuf::from),
@@ -188,7 +189,8 @@ pub fn find_broad_dir() -> Option<PathBuf> {
             .ok()
             .map(|d| d.join("../shared/data/broad")),
     ];
-    candidates.into_iter().flatten().find(|p| p.is_dir())
+    let dir = candidates.into_iter().flatten().find(|p| p.is_dir())?;
+    Some(std::fs::canonicalize(&dir).unwrap_or(dir))
 }
 
 /// The paths of the five shared trials ([`BROAD_TRIALS`]) in `dir`; an error names the first

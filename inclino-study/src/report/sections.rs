@@ -639,7 +639,10 @@ pub fn recommendation(s: &mut String, o: &Outcome) {
                 format!(", flash +{} B", thousands(b as f64))
             });
             let stand_in = c.pick.stand_in.as_ref().map_or(String::new(), |ch| {
-                format!(" (the image does not fit this chip's flash: measured on the {ch} model)")
+                format!(
+                    " (the image does not fit this chip's flash: measured on the {ch} model, \
+                     the same core with more flash)"
+                )
             });
             vec![
                 c.chip.to_string(),
