@@ -115,6 +115,86 @@ impl RawRow {
     }
 }
 
+/// The sensor part of a BROAD row: what an excerpt without ground truth holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorRow {
+    /// Time in s.
+    pub t_s: f64,
+    /// Specific force in m/s², sensor frame.
+    pub acc_ms2: [f64; 3],
+    /// Angular rate in rad/s, sensor frame, right-handed.
+    pub gyr_rad_s: [f64; 3],
+}
+
+impl SensorRow {
+    /// The accelerometer in g ([`SensorRow::acc_ms2`] / [`STANDARD_GRAVITY`]).
+    pub fn acc_g(&self) -> [f64; 3] {
+        self.acc_ms2.map(|a| a / STANDARD_GRAVITY)
+    }
+}
+
+/// The sensor columns, found by name; other columns are ignored.
+#[derive(Deserialize)]
+struct RawSensors {
+    t_s: Option<f64>,
+    acc_x: Option<f64>,
+    acc_y: Option<f64>,
+    acc_z: Option<f64>,
+    gyr_x: Option<f64>,
+    gyr_y: Option<f64>,
+    gyr_z: Option<f64>,
+}
+
+/// Reads the sensor columns (`t_s`, `acc_x..z`, `gyr_x..z`, found by name: any other columns,
+/// such as BROAD's ground truth, are ignored) of a CSV file in BROAD's units, with the same
+/// checks as [`read_broad_from`]: every such cell a finite number, time strictly increasing.
+pub fn read_sensors_from<R: Read>(reader: R, file: &str) -> Result<Vec<SensorRow>, Error> {
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header = r.headers().map_err(|e| Error::from_csv(file, &e))?.clone();
+    for name in &BROAD_HEADER[..7] {
+        if !header.iter().any(|h| h == *name) {
+            return Err(Error::new(
+                file,
+                Some(1),
+                format!("header has no column {name:?}"),
+            ));
+        }
+    }
+    let mut rows = Vec::new();
+    let mut order = TimeOrder::default();
+    for rec in r.deserialize::<RawSensors>() {
+        let raw = rec.map_err(|e| Error::from_csv(file, &e))?;
+        let line = Some(rows.len() as u64 + 2);
+        let at = |m: String| Error::new(file, line, m);
+        let row = SensorRow {
+            t_s: required(raw.t_s, "t_s").map_err(at)?,
+            acc_ms2: [
+                required(raw.acc_x, "acc_x").map_err(at)?,
+                required(raw.acc_y, "acc_y").map_err(at)?,
+                required(raw.acc_z, "acc_z").map_err(at)?,
+            ],
+            gyr_rad_s: [
+                required(raw.gyr_x, "gyr_x").map_err(at)?,
+                required(raw.gyr_y, "gyr_y").map_err(at)?,
+                required(raw.gyr_z, "gyr_z").map_err(at)?,
+            ],
+        };
+        order.push(row.t_s).map_err(at)?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// [`read_sensors_from`] on a file; errors name it as `path` shows.
+pub fn read_sensors(path: &Path) -> Result<Vec<SensorRow>, Error> {
+    let file = path.display().to_string();
+    let f = std::fs::File::open(path)
+        .map_err(|e| Error::new(&file, None, format!("cannot read: {e}")))?;
+    read_sensors_from(std::io::BufReader::new(f), &file)
+}
+
 /// Whether a header line is BROAD's layout.
 pub fn is_broad_header(header: &str) -> bool {
     header

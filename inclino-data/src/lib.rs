@@ -15,8 +15,8 @@ mod broad;
 mod lcg;
 
 pub use broad::{
-    find_broad_dir, is_broad_header, parse_broad, read_broad, read_broad_from, shared_trials,
-    BroadRow,
+    find_broad_dir, is_broad_header, parse_broad, read_broad, read_broad_from, read_sensors,
+    read_sensors_from, shared_trials, BroadRow, SensorRow,
 };
 pub use lcg::Lcg;
 

@@ -86,6 +86,32 @@ fn every_bad_row_names_file_line_and_what() {
 }
 
 #[test]
+fn the_sensor_reader_takes_an_excerpt_without_truth_and_checks_it_alike() {
+    use inclino_data::read_sensors_from;
+    let text = "t_s,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,moving\n\
+                0.0,0,0,9.80665,0.1,0.2,0.3,1\n0.0035,1,2,3,4,5,6,0\n";
+    let rows = read_sensors_from(text.as_bytes(), "m.csv").unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0].acc_g(), [0.0, 0.0, 1.0]);
+    assert_eq!(rows[1].gyr_rad_s, [4.0, 5.0, 6.0]);
+    // Full BROAD rows read too (the ground truth is ignored).
+    let full = read_sensors_from(broad(&GOOD).as_bytes(), "f.csv").unwrap();
+    assert_eq!(full[2].acc_ms2, [1.0, 2.0, 3.0]);
+    let e = read_sensors_from(
+        format!("{text}0.0035,1,2,NaN,4,5,6,0\n").as_bytes(),
+        "m.csv",
+    )
+    .unwrap_err();
+    assert!(e.to_string().starts_with("m.csv:4: "), "{e}");
+    let e = read_sensors_from("t_s,acc_x\n0,1\n".as_bytes(), "h.csv").unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("h.csv:1: header has no column \"acc_y\""),
+        "{e}"
+    );
+}
+
+#[test]
 fn helpers_reject_what_is_not_a_number_or_not_in_order() {
     assert_eq!(finite_cell(" 1.5 ", "a"), Ok(1.5));
     for bad in ["", "NaN", "-inf", "x"] {

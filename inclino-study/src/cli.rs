@@ -16,13 +16,18 @@ against ground truth and deviation from f64, for every precision (f64, f32, I4F2
 I16F16, I4F12, I6F10), form (SinTan, CotSec) and option, beside Madgwick, Mahony, \
 accelerometer-only and gyro-only peers; and which precision and mode to pick on which chip.";
 
-const AFTER: &str = "Inputs: the embedded excerpt of BROAD trial 08 always (unless \
---no-embedded); plus, when no --data is given, the BROAD trials in ../shared/data/broad beside \
-the repository (or in INCLINO_BROAD_DIR) if that directory exists. Files whose header is \
-BROAD's are read as BROAD (m/s², rad/s, gt_up, moving, 285.714 Hz); other files as generic CSV \
-with the column and unit flags. Bad input (a malformed, NaN or empty sensor cell, time that \
-repeats or goes backwards, a recording without ground truth) stops the run with FILE:LINE and \
-exit status 2, before anything is written.";
+fn after_help() -> String {
+    format!(
+        "Inputs: the embedded excerpt of BROAD trial 08 always (unless --no-embedded); plus, \
+         when no --data is given, the BROAD trials in ../shared/data/broad beside the repository \
+         (or in INCLINO_BROAD_DIR) if that directory exists. Files whose header is BROAD's are \
+         read as BROAD (m/s², rad/s, gt_up, moving, {} Hz); other files as generic CSV with the \
+         column and unit flags. Bad input (a malformed, NaN or empty sensor cell, time that \
+         repeats or goes backwards, a recording without ground truth) stops the run with \
+         FILE:LINE and exit status 2, before anything is written.",
+        inclino_data::BROAD_RATE_HZ
+    )
+}
 
 /// How to read `--data` files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -37,7 +42,7 @@ pub enum FormatArg {
 
 /// The flags.
 #[derive(Debug, Parser)]
-#[command(name = "inclino-study", version, about = ABOUT, after_help = AFTER)]
+#[command(name = "inclino-study", version, about = ABOUT, after_help = after_help())]
 pub struct Args {
     /// A recording, or a directory of .csv recordings (repeatable)
     #[arg(long, value_name = "FILE_OR_DIR")]
