@@ -33,9 +33,10 @@ impl BroadRow {
     }
 }
 
-/// A row as the file holds it; every cell may be empty, and what must not be is checked after.
+/// The sensor cells of a row, found by header name; every cell may be empty, and what must
+/// not be is checked after.
 #[derive(Deserialize)]
-struct RawRow {
+struct RawSensors {
     t_s: Option<f64>,
     acc_x: Option<f64>,
     acc_y: Option<f64>,
@@ -43,6 +44,11 @@ struct RawRow {
     gyr_x: Option<f64>,
     gyr_y: Option<f64>,
     gyr_z: Option<f64>,
+}
+
+/// The ground-truth and phase cells of a BROAD row, found by header name.
+#[derive(Deserialize)]
+struct RawTruth {
     gt_qw: Option<f64>,
     gt_qx: Option<f64>,
     gt_qy: Option<f64>,
@@ -82,15 +88,9 @@ fn group<const N: usize>(cells: [Option<f64>; N], what: &str) -> Result<Option<[
     Ok(Some(out))
 }
 
-impl RawRow {
-    fn check(self) -> Result<BroadRow, String> {
-        let moving = match self.moving {
-            Some(1.0) => true,
-            Some(0.0) => false,
-            Some(m) => return Err(format!("column \"moving\": {m} is not 0 or 1")),
-            None => return Err("column \"moving\": empty cell".into()),
-        };
-        Ok(BroadRow {
+impl RawSensors {
+    fn check(self) -> Result<SensorRow, String> {
+        Ok(SensorRow {
             t_s: required(self.t_s, "t_s")?,
             acc_ms2: [
                 required(self.acc_x, "acc_x")?,
@@ -102,6 +102,22 @@ impl RawRow {
                 required(self.gyr_y, "gyr_y")?,
                 required(self.gyr_z, "gyr_z")?,
             ],
+        })
+    }
+}
+
+impl RawTruth {
+    fn check(self, s: SensorRow) -> Result<BroadRow, String> {
+        let moving = match self.moving {
+            Some(1.0) => true,
+            Some(0.0) => false,
+            Some(m) => return Err(format!("column \"moving\": {m} is not 0 or 1")),
+            None => return Err("column \"moving\": empty cell".into()),
+        };
+        Ok(BroadRow {
+            t_s: s.t_s,
+            acc_ms2: s.acc_ms2,
+            gyr_rad_s: s.gyr_rad_s,
             gt_quat: group(
                 [self.gt_qw, self.gt_qx, self.gt_qy, self.gt_qz],
                 "ground-truth quaternion (gt_q*)",
@@ -113,6 +129,55 @@ impl RawRow {
             moving,
         })
     }
+}
+
+/// Reads CSV rows: checks the header with `header_ok`, then hands every record's sensor cells
+/// (checked: finite, time strictly increasing) with the record to `each`. Errors name the file
+/// and line.
+fn read_rows<R: Read>(
+    reader: R,
+    file: &str,
+    header_ok: impl Fn(&csv::StringRecord) -> Result<(), String>,
+    mut each: impl FnMut(SensorRow, &csv::StringRecord, &csv::StringRecord) -> Result<(), String>,
+) -> Result<(), Error> {
+    let mut r = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let header = r.headers().map_err(|e| Error::from_csv(file, &e))?.clone();
+    header_ok(&header).map_err(|m| Error::new(file, Some(1), m))?;
+    let mut order = TimeOrder::default();
+    let mut rec = csv::StringRecord::new();
+    loop {
+        match r.read_record(&mut rec) {
+            Ok(true) => {}
+            Ok(false) => return Ok(()),
+            Err(e) => return Err(Error::from_csv(file, &e)),
+        }
+        let line = rec.position().map(csv::Position::line);
+        let at = |m: String| Error::new(file, line, m);
+        let sensors = deserialize::<RawSensors>(&rec, &header)
+            .and_then(RawSensors::check)
+            .map_err(at)?;
+        order.push(sensors.t_s).map_err(at)?;
+        each(sensors, &rec, &header).map_err(at)?;
+    }
+}
+
+/// Deserialises the columns of `T` from a record by header name; a cell that is not a number
+/// is reported with its column.
+fn deserialize<T: serde::de::DeserializeOwned>(
+    rec: &csv::StringRecord,
+    header: &csv::StringRecord,
+) -> Result<T, String> {
+    rec.deserialize(Some(header)).map_err(|e| match e.kind() {
+        csv::ErrorKind::Deserialize { err, .. } => {
+            match err.field().and_then(|k| header.get(k as usize)) {
+                Some(col) => format!("column {col:?}: {}", err.kind()),
+                None => err.to_string(),
+            }
+        }
+        _ => e.to_string(),
+    })
 }
 
 /// The sensor part of a BROAD row: what an excerpt without ground truth holds.
@@ -133,57 +198,22 @@ impl SensorRow {
     }
 }
 
-/// The sensor columns, found by name; other columns are ignored.
-#[derive(Deserialize)]
-struct RawSensors {
-    t_s: Option<f64>,
-    acc_x: Option<f64>,
-    acc_y: Option<f64>,
-    acc_z: Option<f64>,
-    gyr_x: Option<f64>,
-    gyr_y: Option<f64>,
-    gyr_z: Option<f64>,
-}
-
 /// Reads the sensor columns (`t_s`, `acc_x..z`, `gyr_x..z`, found by name: any other columns,
 /// such as BROAD's ground truth, are ignored) of a CSV file in BROAD's units, with the same
 /// checks as [`read_broad_from`]: every such cell a finite number, time strictly increasing.
 pub fn read_sensors_from<R: Read>(reader: R, file: &str) -> Result<Vec<SensorRow>, Error> {
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(reader);
-    let header = r.headers().map_err(|e| Error::from_csv(file, &e))?.clone();
-    for name in &BROAD_HEADER[..7] {
-        if !header.iter().any(|h| h == *name) {
-            return Err(Error::new(
-                file,
-                Some(1),
-                format!("header has no column {name:?}"),
-            ));
-        }
-    }
     let mut rows = Vec::new();
-    let mut order = TimeOrder::default();
-    for rec in r.deserialize::<RawSensors>() {
-        let raw = rec.map_err(|e| Error::from_csv(file, &e))?;
-        let line = Some(rows.len() as u64 + 2);
-        let at = |m: String| Error::new(file, line, m);
-        let row = SensorRow {
-            t_s: required(raw.t_s, "t_s").map_err(at)?,
-            acc_ms2: [
-                required(raw.acc_x, "acc_x").map_err(at)?,
-                required(raw.acc_y, "acc_y").map_err(at)?,
-                required(raw.acc_z, "acc_z").map_err(at)?,
-            ],
-            gyr_rad_s: [
-                required(raw.gyr_x, "gyr_x").map_err(at)?,
-                required(raw.gyr_y, "gyr_y").map_err(at)?,
-                required(raw.gyr_z, "gyr_z").map_err(at)?,
-            ],
-        };
-        order.push(row.t_s).map_err(at)?;
-        rows.push(row);
-    }
+    let header_ok = |h: &csv::StringRecord| match BROAD_HEADER[..7]
+        .iter()
+        .find(|name| !h.iter().any(|c| c == **name))
+    {
+        Some(name) => Err(format!("header has no column {name:?}")),
+        None => Ok(()),
+    };
+    read_rows(reader, file, header_ok, |sensors, _, _| {
+        rows.push(sensors);
+        Ok(())
+    })?;
     Ok(rows)
 }
 
@@ -209,38 +239,23 @@ pub fn is_broad_header(header: &str) -> bool {
 /// strictly increases, that each ground-truth group is filled or empty as a whole, and that
 /// `moving` is 0 or 1. The first problem is returned as `FILE:LINE: what`.
 pub fn read_broad_from<R: Read>(reader: R, file: &str) -> Result<Vec<BroadRow>, Error> {
-    let mut r = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(reader);
-    let header = r.headers().map_err(|e| Error::from_csv(file, &e))?.clone();
-    if !header.iter().eq(BROAD_HEADER.iter().copied()) {
-        return Err(Error::new(
-            file,
-            Some(1),
-            format!(
+    let mut rows = Vec::new();
+    let header_ok = |h: &csv::StringRecord| {
+        if h.iter().eq(BROAD_HEADER.iter().copied()) {
+            Ok(())
+        } else {
+            Err(format!(
                 "not BROAD's header: expected {:?}, found {:?}",
                 BROAD_HEADER.join(","),
-                header.iter().collect::<Vec<_>>().join(",")
-            ),
-        ));
-    }
-    let mut rows = Vec::new();
-    let mut order = TimeOrder::default();
-    for rec in r.deserialize::<RawRow>() {
-        let raw = rec.map_err(|e| {
-            let mut err = Error::from_csv(file, &e);
-            if let csv::ErrorKind::Deserialize { err: d, .. } = e.kind() {
-                if let Some(col) = d.field().and_then(|k| BROAD_HEADER.get(k as usize)) {
-                    err.message = format!("column {col:?}: {}", d.kind());
-                }
-            }
-            err
-        })?;
-        let line = Some(rows.len() as u64 + 2);
-        let row = raw.check().map_err(|m| Error::new(file, line, m))?;
-        order.push(row.t_s).map_err(|m| Error::new(file, line, m))?;
-        rows.push(row);
-    }
+                h.iter().collect::<Vec<_>>().join(",")
+            ))
+        }
+    };
+    read_rows(reader, file, header_ok, |sensors, rec, header| {
+        let truth = deserialize::<RawTruth>(rec, header)?;
+        rows.push(truth.check(sensors)?);
+        Ok(())
+    })?;
     Ok(rows)
 }
 
