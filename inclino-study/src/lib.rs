@@ -3,8 +3,11 @@
 //! library part exists so the tests can reach the parsing and the metrics.
 
 pub mod cli;
+pub mod configs;
+pub mod cost;
 pub mod data;
 pub mod metrics;
+pub mod model;
 pub mod output;
 pub mod peers;
 pub mod plot;
