@@ -16,6 +16,7 @@
 //!   acceleration gate, accelerometer low-pass.
 //! * [`presets`]: the named configurations; [`config`]: settings chosen at run time.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
+//! * [`angles`]: roll and pitch, the gravity vector and the linear acceleration.
 //!
 //! Units: accelerations in g, angular rates in rad/s, time in s, angles in rad.
 //! `#![no_std]`, no allocation, no `unsafe`; nothing in the library panics. Every
@@ -44,6 +45,7 @@ extern crate std;
 /// The `fixed` crate, so users name `inclino::fixed::types::I16F16` without matching versions.
 pub use fixed;
 
+pub mod angles;
 pub mod article;
 pub mod config;
 pub mod error;

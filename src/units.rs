@@ -6,21 +6,55 @@
 //! a range check of the raw counts.
 //!
 //! * Analog sensor behind an N-bit ADC ([`AnalogChannel`]):
-//!   `value = invert · (counts · vref / (2^N − 1) − zero_level) / sensitivity · output_per_unit`.
+//!   `value = invert · (counts · vref / (2^N − 1) − zero_level) / sensitivity · scale`.
 //! * Digital sensor with signed N-bit counts ([`DigitalChannel`]):
-//!   `value = invert · (counts − zero_counts) / counts_per_unit · output_per_unit`.
+//!   `value = invert · (counts − zero_counts) / counts_per_unit · scale`.
 //!
-//! `output_per_unit` converts the sensor's unit into the unit the estimator
-//! takes: [`G`] (1.0) for an accelerometer in g, [`RAD_PER_DEG`] for a gyroscope
-//! specified in deg/s whose output must be rad/s.
+//! `scale` converts the sensor's unit into the unit the estimator takes:
+//! [`SCALE_G_TO_G`] (1.0: the accelerometer's unit is already g) and
+//! [`SCALE_DEG_PER_S_TO_RAD_PER_S`] (π/180: a gyroscope specified per deg/s, whose
+//! output the estimator takes in rad/s). [`DigitalChannel`] has presets for the common
+//! full-scale ranges of 16-bit sensors, and a [`Converter3`] converts the three axes of
+//! one sensor:
+//!
+//! ```
+//! use inclino::fixed::types::I16F16;
+//! use inclino::units::{Converter3, DigitalChannel, SCALE_DEG_PER_S_TO_RAD_PER_S, SCALE_G_TO_G};
+//!
+//! // ±2 g (16384 counts/g) and ±250 deg/s (131 counts per deg/s), built at compile time.
+//! const ACC: Converter3<I16F16> =
+//!     inclino::const_ok!(Converter3::digital(&DigitalChannel::accel_2g(), SCALE_G_TO_G));
+//! const GYR: Converter3<I16F16> = inclino::const_ok!(Converter3::digital(
+//!     &DigitalChannel::gyro_250dps(),
+//!     SCALE_DEG_PER_S_TO_RAD_PER_S
+//! ));
+//!
+//! let accel = ACC.convert([0i16, 8192, 16384])?; // g
+//! assert_eq!(accel, [I16F16::ZERO, I16F16::from_num(0.5), I16F16::ONE]);
+//! let gyro = GYR.convert_clamped([131i16, 0, -131]); // rad/s
+//! assert!((gyro[0].to_num::<f64>() - 1f64.to_radians()).abs() < 1e-4);
+//! # Ok::<(), inclino::ReadingError>(())
+//! ```
 
 use crate::error::{ConfigError, ReadingError};
 use crate::scalar::{CountCoef, Scalar};
 
-/// Output factor for an accelerometer whose sensitivity is given per g: values in g.
-pub const G: f64 = 1.0;
-/// Output factor for a gyroscope whose sensitivity is given per deg/s: values in rad/s.
-pub const RAD_PER_DEG: f64 = core::f64::consts::PI / 180.0;
+/// Scale for an accelerometer whose sensitivity is given per g, to values in g:
+/// 1.0 (dimensionless; not the standard gravity, see [`STANDARD_GRAVITY_M_PER_S2`]).
+pub const SCALE_G_TO_G: f64 = 1.0;
+/// Scale for a gyroscope whose sensitivity is given per deg/s, to values in rad/s:
+/// π/180 (rad per degree).
+pub const SCALE_DEG_PER_S_TO_RAD_PER_S: f64 = core::f64::consts::PI / 180.0;
+/// Standard gravity, m/s² per g (9.80665): to report accelerations in g (what the
+/// estimator takes and returns) in m/s².
+pub const STANDARD_GRAVITY_M_PER_S2: f64 = 9.80665;
+
+/// The old name of [`SCALE_G_TO_G`] (1.0, not 9.80665).
+#[deprecated(note = "renamed SCALE_G_TO_G: the value is 1.0, not the standard gravity")]
+pub const G: f64 = SCALE_G_TO_G;
+/// The old name of [`SCALE_DEG_PER_S_TO_RAD_PER_S`].
+#[deprecated(note = "renamed SCALE_DEG_PER_S_TO_RAD_PER_S")]
+pub const RAD_PER_DEG: f64 = SCALE_DEG_PER_S_TO_RAD_PER_S;
 
 /// One analog sensor channel read through an ADC.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,8 +84,56 @@ pub struct DigitalChannel {
     pub invert: bool,
 }
 
-/// Converts raw counts of one channel to a value of `T` (unit chosen by
-/// `output_per_unit`). Out-of-range values of `T` saturate.
+/// Presets for 16-bit sensors with the nominal sensitivities of the MPU-6050 and ICM-20948
+/// data sheets (most 16-bit MEMS sensors use the same figures): no offset, not inverted.
+/// Accelerometers: counts per g; gyroscopes: counts per deg/s (convert with
+/// [`SCALE_DEG_PER_S_TO_RAD_PER_S`]). Change a field for another sensor, for example
+/// `DigitalChannel { zero_counts: 12.0, ..DigitalChannel::accel_2g() }`.
+impl DigitalChannel {
+    const fn sixteen_bit(counts_per_unit: f64) -> Self {
+        DigitalChannel {
+            bits: 16,
+            counts_per_unit,
+            zero_counts: 0.0,
+            invert: false,
+        }
+    }
+    /// Accelerometer, ±2 g full scale: 16384 counts/g.
+    pub const fn accel_2g() -> Self {
+        Self::sixteen_bit(16384.0)
+    }
+    /// Accelerometer, ±4 g full scale: 8192 counts/g.
+    pub const fn accel_4g() -> Self {
+        Self::sixteen_bit(8192.0)
+    }
+    /// Accelerometer, ±8 g full scale: 4096 counts/g.
+    pub const fn accel_8g() -> Self {
+        Self::sixteen_bit(4096.0)
+    }
+    /// Accelerometer, ±16 g full scale: 2048 counts/g.
+    pub const fn accel_16g() -> Self {
+        Self::sixteen_bit(2048.0)
+    }
+    /// Gyroscope, ±250 deg/s full scale: 131 counts per deg/s.
+    pub const fn gyro_250dps() -> Self {
+        Self::sixteen_bit(131.0)
+    }
+    /// Gyroscope, ±500 deg/s full scale: 65.5 counts per deg/s.
+    pub const fn gyro_500dps() -> Self {
+        Self::sixteen_bit(65.5)
+    }
+    /// Gyroscope, ±1000 deg/s full scale: 32.8 counts per deg/s.
+    pub const fn gyro_1000dps() -> Self {
+        Self::sixteen_bit(32.8)
+    }
+    /// Gyroscope, ±2000 deg/s full scale: 16.4 counts per deg/s.
+    pub const fn gyro_2000dps() -> Self {
+        Self::sixteen_bit(16.4)
+    }
+}
+
+/// Converts raw counts of one channel to a value of `T` (unit chosen by the
+/// constructor's `scale`). Out-of-range values of `T` saturate.
 #[derive(Clone, Copy, Debug)]
 pub struct Converter<T: Scalar> {
     coef: CountCoef<T>,
@@ -64,7 +146,9 @@ const fn positive_finite(x: f64) -> bool {
 }
 
 impl<T: Scalar> Converter<T> {
-    /// A converter for an analog channel behind an ADC (Eq. 2, Eq. 3).
+    /// A converter for an analog channel behind an ADC (Eq. 2, Eq. 3); `output_per_unit`:
+    /// the scale from the sensor's unit to the output's ([`SCALE_G_TO_G`],
+    /// [`SCALE_DEG_PER_S_TO_RAD_PER_S`]), > 0.
     pub const fn analog(ch: &AnalogChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
         if ch.adc_bits < 1 || ch.adc_bits > 24 {
             return Err(ConfigError::BitDepth);
@@ -93,7 +177,9 @@ impl<T: Scalar> Converter<T> {
         }
     }
 
-    /// A converter for a digital sensor's signed counts.
+    /// A converter for a digital sensor's signed counts; `output_per_unit`: the scale from
+    /// the sensor's unit to the output's ([`SCALE_G_TO_G`], [`SCALE_DEG_PER_S_TO_RAD_PER_S`]),
+    /// > 0.
     pub const fn digital(ch: &DigitalChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
         if ch.bits < 2 || ch.bits > 32 {
             return Err(ConfigError::BitDepth);
@@ -158,12 +244,44 @@ pub struct Converter3<T: Scalar> {
 }
 
 impl<T: Scalar> Converter3<T> {
-    /// Converts a 3-axis reading; any channel out of range is an error.
-    pub fn convert(&self, counts: [i32; 3]) -> Result<[T; 3], ReadingError> {
-        Ok([
-            self.axes[0].convert(counts[0])?,
-            self.axes[1].convert(counts[1])?,
-            self.axes[2].convert(counts[2])?,
-        ])
+    /// The converters of the x, y and z channels.
+    pub const fn new(x: Converter<T>, y: Converter<T>, z: Converter<T>) -> Self {
+        Converter3 { axes: [x, y, z] }
+    }
+
+    /// The same digital channel on all three axes ([`Converter::digital`]), `scale` as there.
+    pub const fn digital(ch: &DigitalChannel, scale: f64) -> Result<Self, ConfigError> {
+        match Converter::digital(ch, scale) {
+            Ok(c) => Ok(Converter3 { axes: [c, c, c] }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The same analog channel on all three axes ([`Converter::analog`]), `scale` as there.
+    pub const fn analog(ch: &AnalogChannel, scale: f64) -> Result<Self, ConfigError> {
+        match Converter::analog(ch, scale) {
+            Ok(c) => Ok(Converter3 { axes: [c, c, c] }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Converts a 3-axis reading `[x, y, z]` of counts (`i16`, `i32`, ...); any channel out
+    /// of range is an error.
+    pub fn convert<C: Into<i32>>(&self, counts: [C; 3]) -> Result<[T; 3], ReadingError> {
+        let [cx, cy, cz] = counts;
+        let [ax, ay, az] = &self.axes;
+        Ok([ax.convert(cx)?, ay.convert(cy)?, az.convert(cz)?])
+    }
+
+    /// Converts a 3-axis reading `[x, y, z]` of counts, clamping each channel's counts to
+    /// its range ([`Converter::convert_clamped`]).
+    pub fn convert_clamped<C: Into<i32>>(&self, counts: [C; 3]) -> [T; 3] {
+        let [cx, cy, cz] = counts;
+        let [ax, ay, az] = &self.axes;
+        [
+            ax.convert_clamped(cx),
+            ay.convert_clamped(cy),
+            az.convert_clamped(cz),
+        ]
     }
 }

@@ -2,7 +2,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::units::{AnalogChannel, Converter, DigitalChannel, G, RAD_PER_DEG};
+use inclino::units::{
+    AnalogChannel, Converter, DigitalChannel, SCALE_DEG_PER_S_TO_RAD_PER_S, SCALE_G_TO_G,
+};
 use inclino::{ConfigError, ReadingError, Scalar};
 
 const ACC: AnalogChannel = AnalogChannel {
@@ -53,7 +55,7 @@ fn check_all_counts<T: Scalar>(ch: &AnalogChannel, out_per_unit: f64, lsb: f64) 
 #[test]
 fn article_accelerometer_example() {
     // ADC 586/630/561 at 10 bits, 3.3 V, 1.65 V, 0.4785 V/g -> about 0.50/0.79/0.33 g.
-    let conv = Converter::<f64>::analog(&ACC, G).unwrap();
+    let conv = Converter::<f64>::analog(&ACC, SCALE_G_TO_G).unwrap();
     let g: Vec<f64> = [586, 630, 561]
         .iter()
         .map(|&c| conv.convert(c).unwrap())
@@ -61,11 +63,11 @@ fn article_accelerometer_example() {
     for (v, want) in g.iter().zip([0.50, 0.79, 0.33]) {
         assert!((v - want).abs() < 0.01, "{v} vs about {want}");
     }
-    check_all_counts::<f64>(&ACC, G, f64::EPSILON);
-    check_all_counts::<f32>(&ACC, G, f32::EPSILON as f64);
-    check_all_counts::<I16F16>(&ACC, G, 1.0 / 65536.0);
-    check_all_counts::<I4F28>(&ACC, G, 1.0 / (1u64 << 28) as f64);
-    check_all_counts::<I4F12>(&ACC, G, 1.0 / 4096.0);
+    check_all_counts::<f64>(&ACC, SCALE_G_TO_G, f64::EPSILON);
+    check_all_counts::<f32>(&ACC, SCALE_G_TO_G, f32::EPSILON as f64);
+    check_all_counts::<I16F16>(&ACC, SCALE_G_TO_G, 1.0 / 65536.0);
+    check_all_counts::<I4F28>(&ACC, SCALE_G_TO_G, 1.0 / (1u64 << 28) as f64);
+    check_all_counts::<I4F12>(&ACC, SCALE_G_TO_G, 1.0 / 4096.0);
 }
 
 #[test]
@@ -74,9 +76,9 @@ fn article_gyro_example() {
     let dps = Converter::<f64>::analog(&GYRO, 1.0).unwrap();
     assert!((dps.convert(571).unwrap() - 306.0).abs() < 0.5);
     assert!((dps.convert(323).unwrap() - -94.0).abs() < 0.5);
-    let rad = Converter::<I16F16>::analog(&GYRO, RAD_PER_DEG).unwrap();
+    let rad = Converter::<I16F16>::analog(&GYRO, SCALE_DEG_PER_S_TO_RAD_PER_S).unwrap();
     let r = rad.convert(571).unwrap().to_f64();
-    assert!((r - eq2(571, &GYRO) * RAD_PER_DEG).abs() < 1.0 / 65536.0);
+    assert!((r - eq2(571, &GYRO) * SCALE_DEG_PER_S_TO_RAD_PER_S).abs() < 1.0 / 65536.0);
     // Inverted channel: the article's InvertAxz = -1.
     let inv = AnalogChannel {
         invert: true,
@@ -87,15 +89,17 @@ fn article_gyro_example() {
     check_all_counts::<I16F16>(&GYRO, 1.0, 1.0 / 65536.0);
     // In rad/s the offset (-10.7 rad/s) does not fit I4F12, but the results near
     // zero rate do: the offset lives in the coefficient, not in the format.
-    let q = Converter::<I4F12>::analog(&GYRO, RAD_PER_DEG).unwrap();
+    let q = Converter::<I4F12>::analog(&GYRO, SCALE_DEG_PER_S_TO_RAD_PER_S).unwrap();
     let zero_adc = (1.23 / 3.3 * 1023.0_f64).round() as i32;
     let got = q.convert(zero_adc).unwrap().to_f64();
-    assert!((got - eq2(zero_adc, &GYRO) * RAD_PER_DEG).abs() <= 0.5 / 4096.0 + 1e-9);
+    assert!(
+        (got - eq2(zero_adc, &GYRO) * SCALE_DEG_PER_S_TO_RAD_PER_S).abs() <= 0.5 / 4096.0 + 1e-9
+    );
 }
 
 #[test]
 fn adc_counts_out_of_range_are_errors() {
-    let conv = Converter::<I16F16>::analog(&ACC, G).unwrap();
+    let conv = Converter::<I16F16>::analog(&ACC, SCALE_G_TO_G).unwrap();
     assert_eq!(conv.convert(1024), Err(ReadingError::AboveFullScale));
     assert_eq!(conv.convert(-1), Err(ReadingError::BelowRange));
     assert_eq!(conv.convert_clamped(5000), conv.convert(1023).unwrap());
@@ -104,7 +108,7 @@ fn adc_counts_out_of_range_are_errors() {
 
 #[test]
 fn bad_configuration_is_rejected() {
-    let bad = |ch: AnalogChannel| Converter::<f32>::analog(&ch, G).err();
+    let bad = |ch: AnalogChannel| Converter::<f32>::analog(&ch, SCALE_G_TO_G).err();
     assert_eq!(
         bad(AnalogChannel { adc_bits: 0, ..ACC }),
         Some(ConfigError::BitDepth)
@@ -165,7 +169,7 @@ fn bad_configuration_is_rejected() {
         zero_counts: 0.0,
         invert: false,
     };
-    let badd = |ch: DigitalChannel| Converter::<I4F12>::digital(&ch, G).err();
+    let badd = |ch: DigitalChannel| Converter::<I4F12>::digital(&ch, SCALE_G_TO_G).err();
     assert_eq!(
         badd(DigitalChannel { bits: 1, ..dig }),
         Some(ConfigError::BitDepth)
@@ -201,7 +205,7 @@ fn bad_configuration_is_rejected() {
         ..dig
     };
     assert_eq!(
-        Converter::<I16F16>::digital(&tiny, G).err(),
+        Converter::<I16F16>::digital(&tiny, SCALE_G_TO_G).err(),
         Some(ConfigError::NotRepresentable)
     );
 }
@@ -215,7 +219,7 @@ fn digital_counts_with_offset_and_invert() {
         zero_counts: 20.0,
         invert: false,
     };
-    let conv = Converter::<I4F12>::digital(&acc, G).unwrap();
+    let conv = Converter::<I4F12>::digital(&acc, SCALE_G_TO_G).unwrap();
     assert_eq!(conv.convert(2068).unwrap().to_f64(), 1.0);
     assert_eq!(conv.convert(-2028).unwrap().to_f64(), -1.0);
     assert_eq!(conv.convert(32768), Err(ReadingError::AboveFullScale));
@@ -228,12 +232,12 @@ fn digital_counts_with_offset_and_invert() {
         zero_counts: -3.0,
         invert: true,
     };
-    let conv = Converter::<f64>::digital(&gyr, RAD_PER_DEG).unwrap();
-    let want = -(164.0 + 3.0) / 16.4 * RAD_PER_DEG;
+    let conv = Converter::<f64>::digital(&gyr, SCALE_DEG_PER_S_TO_RAD_PER_S).unwrap();
+    let want = -(164.0 + 3.0) / 16.4 * SCALE_DEG_PER_S_TO_RAD_PER_S;
     assert!((conv.convert(164).unwrap() - want).abs() < 1e-12);
-    let q = Converter::<I16F16>::digital(&gyr, RAD_PER_DEG).unwrap();
+    let q = Converter::<I16F16>::digital(&gyr, SCALE_DEG_PER_S_TO_RAD_PER_S).unwrap();
     for c in -32768..=32767 {
-        let want = -(c as f64 + 3.0) / 16.4 * RAD_PER_DEG;
+        let want = -(c as f64 + 3.0) / 16.4 * SCALE_DEG_PER_S_TO_RAD_PER_S;
         let got = q.convert(c).unwrap().to_f64();
         assert!((got - want).abs() <= 0.5 / 65536.0 + 1e-12, "{c}");
     }

@@ -1,7 +1,7 @@
 //! Raw counts to physical units through the library's conversion (`inclino::units`), so the
 //! study reads raw recordings exactly as firmware using the library would.
 
-use inclino::units::{Converter, DigitalChannel, G, RAD_PER_DEG};
+use inclino::units::{Converter, DigitalChannel, SCALE_DEG_PER_S_TO_RAD_PER_S, SCALE_G_TO_G};
 use inclino::Scalar;
 
 /// A converter to `T` for one signed digital channel of `bits` bits, `per_unit` counts per
@@ -14,8 +14,15 @@ pub fn channel_t<T: Scalar>(bits: u8, per_unit: f64, gyro: bool) -> Result<Conve
         zero_counts: 0.0,
         invert: false,
     };
-    Converter::<T>::digital(&ch, if gyro { RAD_PER_DEG } else { G })
-        .map_err(|e| format!("raw-count conversion: {e}"))
+    Converter::<T>::digital(
+        &ch,
+        if gyro {
+            SCALE_DEG_PER_S_TO_RAD_PER_S
+        } else {
+            SCALE_G_TO_G
+        },
+    )
+    .map_err(|e| format!("raw-count conversion: {e}"))
 }
 
 /// [`channel_t`] for f64 (used while reading a file, to validate the counts).
@@ -26,8 +33,15 @@ pub fn channel(bits: u8, per_unit: f64, gyro: bool) -> Result<Converter<f64>, St
         zero_counts: 0.0,
         invert: false,
     };
-    Converter::<f64>::digital(&ch, if gyro { RAD_PER_DEG } else { G })
-        .map_err(|e| format!("raw-count conversion: {e}"))
+    Converter::<f64>::digital(
+        &ch,
+        if gyro {
+            SCALE_DEG_PER_S_TO_RAD_PER_S
+        } else {
+            SCALE_G_TO_G
+        },
+    )
+    .map_err(|e| format!("raw-count conversion: {e}"))
 }
 
 /// Parses a count: an integer, also when written with a zero fraction ("-2052.0").
