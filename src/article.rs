@@ -1,6 +1,24 @@
 //! The article's mode: gyro integration of the projection angles, the gyro vector by form A
 //! (sin/tan) or form B (cot/sec, with its sign restored), the Rz ≈ 0 fallback, then the
 //! weighted average with the accelerometer and the normalization.
+//!
+//! ```
+//! use inclino::fixed::types::I16F16;
+//! use inclino::{Article, AxisMap, Estimator, Form, TimeStep, Weight};
+//!
+//! // Form B (cot/sec), Rz threshold 0.01, the right-handed axis map, wGyro = 10.
+//! const EST: Estimator<I16F16, Article<I16F16>> = inclino::const_ok!(Estimator::new(
+//!     inclino::const_ok!(Article::new(Form::CotSec, 0.01, AxisMap::RIGHT_HANDED)),
+//!     Weight::WGyro(10.0)
+//! ));
+//! let mut est = EST;
+//! let q = I16F16::from_num;
+//! let dt = TimeStep::from_hz(50)?;
+//! est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], dt);
+//! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.1), q(0.0), q(0.0)], dt); // rad/s
+//! assert!(out.rest[1] > 0 && !out.fallback);
+//! # Ok::<(), inclino::ConfigError>(())
+//! ```
 
 use crate::error::ConfigError;
 use crate::estimator::{with_sign, Mode, StepCoefs, Turn, UnitAcc};

@@ -2,6 +2,15 @@
 //! builds a [`DynEstimator`], the same generic estimator with each stage an `Option` and the
 //! mode an enum. Firmware names its stages in the type instead (see [`crate::presets`]) and
 //! links only what it uses.
+//!
+//! ```
+//! use inclino::{Config, TimeStep};
+//!
+//! let mut est = Config::ROTATION.build::<f64>()?; // a DynEstimator
+//! let out = est.update([0.0, 0.0, 1.0], [0.0; 3], TimeStep::from_hz(100)?);
+//! assert!(out.initialized);
+//! # Ok::<(), inclino::ConfigError>(())
+//! ```
 
 use crate::article::{Article, AxisMap, Form};
 use crate::error::ConfigError;

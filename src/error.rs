@@ -1,5 +1,13 @@
 //! Error types: configuration errors (found once, at set-up) and reading errors
 //! (a raw sample outside what the sensor can produce).
+//!
+//! ```
+//! use inclino::{ConfigError, TimeStep};
+//!
+//! let err = TimeStep::<f32>::from_seconds(-1.0).unwrap_err();
+//! assert_eq!(err, ConfigError::TimeStep);
+//! assert!(!err.message().is_empty()); // also `Display`
+//! ```
 
 use core::fmt;
 

@@ -1,5 +1,18 @@
 //! The rotation mode, beyond the article: the gravity vector turned by all three gyro axes
 //! to second order, trig-free and division-free, inside the article's weighted average.
+//!
+//! ```
+//! use inclino::{Estimator, Rotation, TimeStep, Weight};
+//!
+//! // τ = 0.5 s: the weight follows the time step.
+//! let mut est = Estimator::<f32, Rotation<f32>>::new(Rotation::new(), Weight::TimeConstant(0.5))?;
+//! let dt = TimeStep::from_hz(200)?;
+//! est.update([0.0, 0.0, 1.0], [0.0; 3], dt); // g, rad/s
+//! // A turn about z leaves "up" where it is.
+//! let out = est.update([0.0, 0.0, 1.0], [0.0, 0.0, 3.0], dt);
+//! assert!((out.rest[2] - 1.0).abs() < 1e-6);
+//! # Ok::<(), inclino::ConfigError>(())
+//! ```
 
 use crate::estimator::{blend, turn, Mode, StepCoefs, Turn, UnitAcc};
 use crate::scalar::Scalar;

@@ -26,6 +26,15 @@
 //! (176 bytes, 64-bit rotation); the reciprocal-square-root seed table is 24 × `u16`
 //! (48 bytes). On AVR a table
 //! that is read at run time lives in SRAM unless moved to program memory.
+//!
+//! ```
+//! use inclino::qmath::{atan2_i32, bounds};
+//!
+//! // atan2(1, 1) in Q16.16: π/4 within the measured bound.
+//! let one = 1 << 16;
+//! let got = atan2_i32(one, one, 16) as f64 / 65536.0;
+//! assert!((got - core::f64::consts::FRAC_PI_4).abs() <= bounds::ATAN2_I16F16.max_lsb / 65536.0);
+//! ```
 
 pub mod bounds;
 

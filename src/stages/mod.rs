@@ -6,6 +6,20 @@
 //! * [`Integration`]: the integration rule ([`Trapezoid`]);
 //! * [`Gate`]: acceleration gating ([`AccelGate`]);
 //! * [`AccelFilter`]: the accelerometer low-pass in the gyro-turned frame ([`AccelLowPass`]).
+//!
+//! ```
+//! use inclino::{AccelGate, Estimator, Rotation, TimeStep, Trapezoid, Weight};
+//!
+//! // The rotation mode with the trapezoid rule and a gate at ±0.2 g around 1 g.
+//! let mut est = Estimator::<f64, _>::new(Rotation::new(), Weight::TimeConstant(1.0))?
+//!     .with_integration(Trapezoid::new())
+//!     .with_gate(AccelGate::new(0.2)?);
+//! let dt = TimeStep::from_hz(100)?;
+//! est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
+//! let out = est.update([0.0, 0.0, 1.5], [0.0; 3], dt); // 1.5 g: gated out
+//! assert!(out.accel_gated);
+//! # Ok::<(), inclino::ConfigError>(())
+//! ```
 
 mod bias;
 mod gate;
