@@ -4,6 +4,14 @@
 //! Both implement [`core::error::Error`] and [`core::fmt::Display`] without any
 //! feature; with the `defmt` feature they implement `defmt::Format`, with the
 //! `serde` feature `serde::Serialize` and `serde::Deserialize`.
+//!
+//! ```
+//! use inclino::{ConfigError, TimeStep};
+//!
+//! let err = TimeStep::<f32>::from_seconds(-1.0).unwrap_err();
+//! assert_eq!(err, ConfigError::TimeStep);
+//! assert!(!err.message().is_empty()); // also `Display`
+//! ```
 
 use core::fmt;
 

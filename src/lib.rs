@@ -17,6 +17,7 @@
 //!   against the gyro with recovery), range check, accelerometer low-pass.
 //! * [`presets`]: the named configurations; [`config`]: settings chosen at run time.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
+//! * [`angles`]: roll and pitch, the gravity vector and the linear acceleration.
 //!
 //! Units: accelerations in g, angular rates in rad/s, time in s, angles in rad.
 //! `#![no_std]`, no allocation, no `unsafe` but the AVR multiply kernels' inline asm
@@ -57,6 +58,7 @@
 /// ```
 pub use fixed;
 
+pub mod angles;
 pub mod article;
 pub mod config;
 pub mod error;
