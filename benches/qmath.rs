@@ -19,18 +19,7 @@ use std::hint::black_box;
 
 const N: usize = 1024;
 
-struct Lcg(u64);
-
-impl Lcg {
-    /// Uniform in [lo, hi).
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use inclino_data::Lcg;
 
 fn values(seed: u64, lo: f64, hi: f64) -> Vec<f64> {
     let mut g = Lcg(seed);

@@ -15,19 +15,9 @@ use inclino::presets::{Preset, Visitor};
 use inclino::{Scalar, TiltFilter, TimeStep};
 
 const N: usize = 1024;
-const DT: f64 = 1.0 / 285.714;
+const DT: f64 = inclino_data::BROAD_DT_S;
 
-/// Deterministic uniform noise in [-1, 1) (64-bit LCG, fixed seed).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+use inclino_data::Lcg;
 
 /// `(accel in g, gyro in rad/s)` per sample, sensor frame.
 fn samples() -> Vec<([f64; 3], [f64; 3])> {
@@ -54,8 +44,8 @@ fn samples() -> Vec<([f64; 3], [f64; 3])> {
                 let n = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
                 r = r.map(|x| x / n);
             }
-            let a = r.map(|x| x + 0.02 * rng.next());
-            let g = w.map(|x| x + 0.01 * rng.next());
+            let a = r.map(|x| x + 0.02 * rng.signed_unit());
+            let g = w.map(|x| x + 0.01 * rng.signed_unit());
             (a, g)
         })
         .collect()

@@ -203,7 +203,7 @@ fn time_constant_holds_across_sample_rates() {
 fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
     // Level sensor shaken sideways at 2 Hz with 0.5 g: the raw accelerometer
     // swings by ±27 degrees, the low-passed vote by much less.
-    let dt_s = 1.0 / 285.714;
+    let dt_s = inclino_data::BROAD_DT_S;
     let run = |lpf: Option<f64>| {
         let cfg = Config {
             accel_lpf_s: lpf,

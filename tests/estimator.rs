@@ -206,7 +206,7 @@ fn bad_gyro_reading_is_skipped_and_flagged() {
 #[test]
 fn saturated_fixed_point_inputs_give_a_unit_vector() {
     let mut est = Config::default().build::<I4F12>().unwrap();
-    let dt = TimeStep::from_seconds(1.0 / 285.714).unwrap();
+    let dt = TimeStep::from_seconds(inclino_data::BROAD_DT_S).unwrap();
     est.update([I4F12::MAX, I4F12::MIN, I4F12::MAX], [I4F12::MAX; 3], dt);
     for _ in 0..100 {
         let out = est.update(
@@ -298,7 +298,7 @@ fn nonsense_configuration_is_rejected() {
 #[test]
 fn time_step_keeps_precision_in_16_bit_formats() {
     // 1/285.714 s is 14.3 LSB of I4F12; the coefficient holds it to 1e-4.
-    let dt = TimeStep::<I4F12>::from_seconds(1.0 / 285.714).unwrap();
+    let dt = TimeStep::<I4F12>::from_seconds(inclino_data::BROAD_DT_S).unwrap();
     let cfg = Config {
         weight: Weight::WGyro(1e6),
         ..Config::default()
@@ -315,7 +315,7 @@ fn time_step_keeps_precision_in_16_bit_formats() {
     }
     let r = back(est.rest());
     let turned = r[1].atan2(r[2]);
-    let want = 2.0 * 143.0 / 285.714;
+    let want = 2.0 * 143.0 / inclino_data::BROAD_RATE_HZ;
     assert!((turned - want).abs() < 0.02, "{turned} vs {want}");
 }
 

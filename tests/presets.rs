@@ -30,17 +30,7 @@ const RECOMMENDED_F64: Recommended<f64> = const_ok!(presets::recommended());
 const RECOMMENDED_I16F16: Recommended<I16F16> = const_ok!(presets::recommended());
 const RECOMMENDED_I6F10: Recommended<I6F10> = const_ok!(presets::recommended());
 
-/// Deterministic uniform noise in [-1, 1) (64-bit LCG, fixed seed).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+use inclino_data::Lcg;
 
 /// A sensor turning and shaking, with every kind of bad sample now and then (free fall, a
 /// NaN gyro rate for floats, a 2.5 g knock) and a time step that changes: `(accel g,
@@ -51,7 +41,7 @@ fn inputs(n: usize) -> Vec<([f64; 3], [f64; 3], u32)> {
     let mut t = 0.0;
     (0..n)
         .map(|k| {
-            let ticks = 3000 + (1000.0 * (rng.next() + 1.0) / 2.0) as u32;
+            let ticks = 3000 + (1000.0 * (rng.signed_unit() + 1.0) / 2.0) as u32;
             let dt = ticks as f64 * 1e-6;
             t += dt;
             let w = [
@@ -67,8 +57,8 @@ fn inputs(n: usize) -> Vec<([f64; 3], [f64; 3], u32)> {
             r = [0, 1, 2].map(|i| r[i] + c[i] * dt);
             let m = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
             r = r.map(|x| x / m);
-            let mut a = r.map(|x| x + 0.05 * rng.next());
-            let mut g = w.map(|x| x + 0.01 * rng.next());
+            let mut a = r.map(|x| x + 0.05 * rng.signed_unit());
+            let mut g = w.map(|x| x + 0.01 * rng.signed_unit());
             match k % 97 {
                 13 => a = [0.0; 3],
                 41 => a = a.map(|x| 2.5 * x),

@@ -98,25 +98,22 @@ impl Stats {
 }
 
 /// Deterministic 64-bit LCG (PCG multiplier), seeded; the same inputs every run.
-pub struct Lcg(pub u64);
+#[allow(unused_imports)] // each test file uses some of them
+pub use inclino_data::Lcg;
 
-impl Lcg {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0
-    }
-    pub fn next_u32(&mut self) -> u32 {
-        (self.next_u64() >> 32) as u32
-    }
+/// Bit patterns from the generator.
+pub trait LcgBits {
     /// A full-range i32 bit pattern.
-    pub fn bits_i32(&mut self) -> i32 {
+    fn bits_i32(&mut self) -> i32;
+    /// An i32 of random magnitude: a full-range pattern shifted right by 0..31 bits.
+    fn scaled_i32(&mut self) -> i32;
+}
+
+impl LcgBits for Lcg {
+    fn bits_i32(&mut self) -> i32 {
         self.next_u32() as i32
     }
-    /// An i32 of random magnitude: a full-range pattern shifted right by 0..31 bits.
-    pub fn scaled_i32(&mut self) -> i32 {
+    fn scaled_i32(&mut self) -> i32 {
         let v = self.bits_i32();
         let s = self.next_u32() % 32;
         v >> s

@@ -154,11 +154,9 @@ fn mul_i32_i16_hi_is_the_floor_of_the_high_half() {
             check_hi(a.wrapping_add(0xFFFF), b);
         }
     }
-    let mut s: u64 = 0x1234_5678;
+    let mut rng = inclino_data::Lcg(0x1234_5678);
     for _ in 0..4_000_000 {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        let s = rng.next_u64();
         check_hi((s >> 32) as i32, (s >> 7) as i16);
     }
     // The ends of the range, and a negative product with a non-zero low part (floor, not

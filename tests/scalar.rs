@@ -12,7 +12,7 @@ fn max_f64<T: Scalar>() -> f64 {
 
 /// Slopes the estimator uses (time steps, weights, ±1/2) and a few extremes.
 const SLOPES: [f64; 9] = [
-    1.0 / 285.714,
+    inclino_data::BROAD_DT_S,
     0.0035 * 0.9965,
     1e-6,
     0.5,

@@ -32,17 +32,7 @@ fn coef_lsb<T: Scalar>(v: f64) -> f64 {
     2f64.powi(v.log2().floor() as i32 + 1 - mant_bits::<T>())
 }
 
-/// Deterministic pseudo-random `u32`s (64-bit LCG, fixed seed).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> u32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 32) as u32
-    }
-}
+use inclino_data::Lcg;
 
 /// `Coef::from_ratio(n, d)` is `n/d` rounded to nearest: within half a mantissa LSB.
 fn ratio_within_half_lsb<T: Scalar>() {
@@ -65,8 +55,8 @@ fn ratio_within_half_lsb<T: Scalar>() {
     for _ in 0..20_000 {
         // Ratios below 1 of any width (the time steps and their fractions).
         let (a, b) = (
-            rng.next() >> (rng.next() % 32),
-            rng.next() >> (rng.next() % 32),
+            rng.next_u32() >> (rng.next_u32() % 32),
+            rng.next_u32() >> (rng.next_u32() % 32),
         );
         if a == 0 || b == 0 {
             continue;
@@ -190,7 +180,7 @@ fn jittered_motion(n: usize) -> Vec<([f64; 3], [f64; 3], u32)> {
     let mut t = 0.0;
     (0..n)
         .map(|_| {
-            let ticks = 3000 + rng.next() % 1001;
+            let ticks = 3000 + rng.next_u32() % 1001;
             let dt = ticks as f64 * 1e-6;
             t += dt;
             let w = [

@@ -224,11 +224,9 @@ mod tests {
 
     #[test]
     fn mul_hi_round_parts_is_exact() {
-        let mut s: u64 = 12345;
+        let mut rng = inclino_data::Lcg(12345);
         for _ in 0..200_000 {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            let s = rng.next_u64();
             let (a, b) = ((s >> 32) as u32, s as u32);
             let want = ((a as u128 * b as u128 + (1 << 31)) >> 32) as u32;
             assert_eq!(mul_hi_round_u32_parts(a, b), want);
@@ -239,11 +237,9 @@ mod tests {
 
     #[test]
     fn mul_hi_parts_is_exact() {
-        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = inclino_data::Lcg(0x9E37_79B9_7F4A_7C15);
         for _ in 0..200_000 {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            let s = rng.next_u64();
             let a = (s >> 32) as u32;
             let b = s as u32;
             assert_eq!(mul_hi_u32_parts(a, b), ((a as u64 * b as u64) >> 32) as u32);

@@ -84,17 +84,8 @@ pub fn unit(tilt: f64, azimuth: f64) -> [f64; 3] {
     ]
 }
 
-/// The five BROAD trials in ../shared/data/broad (see its README).
-pub const BROAD_TRIALS: [&str; 5] = [
-    "01_undisturbed_slow_rotation_A.csv",
-    "08_undisturbed_fast_rotation_with_breaks_A.csv",
-    "24_disturbed_tapping_A.csv",
-    "15_undisturbed_fast_translation_A.csv",
-    "28_disturbed_stationary_magnet_A.csv",
-];
-
-/// BROAD's sample rate, Hz.
-pub const BROAD_RATE_HZ: f64 = 285.714;
+#[allow(unused_imports)] // each test file uses some of them
+pub use inclino_data::{BROAD_RATE_HZ, BROAD_TRIALS};
 
 /// The estimates of one run over a recording, as f64 unit vectors.
 pub fn run<T: inclino::Scalar>(rows: &[Row], cfg: &inclino::Config) -> Vec<[f64; 3]> {
@@ -130,36 +121,26 @@ pub struct Row {
     pub moving: bool,
 }
 
-/// Reads a BROAD CSV (columns and units: ../shared/data/README.md).
+/// Reads a BROAD CSV through `inclino-data` (columns and units: ../shared/data/README.md).
 pub fn load_broad(path: &std::path::Path) -> Vec<Row> {
-    const G: f64 = 9.80665;
-    let text = std::fs::read_to_string(path).unwrap();
-    text.lines()
-        .skip(1)
-        .map(|line| {
-            let c: Vec<Option<f64>> = line.split(',').map(|s| s.trim().parse().ok()).collect();
-            let n = |k: usize| c[k].unwrap();
-            let up = match (c[11], c[12], c[13]) {
-                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
-                _ => None,
-            };
-            Row {
-                acc_g: [n(1) / G, n(2) / G, n(3) / G],
-                gyr: [n(4), n(5), n(6)],
-                up,
-                moving: n(14) != 0.0,
-            }
+    inclino_data::read_broad(path)
+        .unwrap()
+        .into_iter()
+        .map(|r| Row {
+            acc_g: r.acc_g(),
+            gyr: r.gyr_rad_s,
+            up: r.gt_up,
+            moving: r.moving,
         })
         .collect()
 }
 
 /// The BROAD trials in ../shared/data/broad, or `None` (and a note) when absent.
 pub fn shared_broad(names: &[&str]) -> Option<Vec<Vec<Row>>> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/broad");
-    if !dir.join(names[0]).exists() {
-        println!("skipped: ../shared/data/broad is not here (a user's clone): only the bundled excerpt is checked");
+    let Some(dir) = inclino_data::find_broad_dir() else {
+        println!("skipped: ../shared/data/broad is not here (a user's clone): the five-trial checks do not run");
         return None;
-    }
+    };
     Some(names.iter().map(|n| load_broad(&dir.join(n))).collect())
 }
 

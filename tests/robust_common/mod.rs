@@ -1,24 +1,14 @@
 //! Helpers of the robustness tests and `examples/robust.rs`: recordings (BROAD's CSV files or
 //! `inclino-sim` scenarios) as one trace type, a run of any estimator over a trace, and
-//! BROAD's metric. (The same BROAD loader as `tests/common/mod.rs`, kept apart while that
-//! module's API changes; the two can be merged.)
+//! BROAD's metric. BROAD is read through `inclino-data`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 #![allow(dead_code)]
 
 use inclino::{Output, Scalar, TiltFilter, TimeStep};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// The five BROAD trials in ../shared/data/broad (see its README).
-pub const BROAD_TRIALS: [&str; 5] = [
-    "01_undisturbed_slow_rotation_A.csv",
-    "08_undisturbed_fast_rotation_with_breaks_A.csv",
-    "24_disturbed_tapping_A.csv",
-    "15_undisturbed_fast_translation_A.csv",
-    "28_disturbed_stationary_magnet_A.csv",
-];
-
-/// BROAD's sample rate, Hz.
-pub const BROAD_RATE_HZ: f64 = 285.714;
+#[allow(unused_imports)] // each test file uses some of them
+pub use inclino_data::{BROAD_RATE_HZ, BROAD_TRIALS};
 
 /// A recording: accelerometer (g), gyro (rad/s), truth up (unit, where known), moving flag.
 pub struct Trace {
@@ -47,35 +37,20 @@ impl Trace {
         }
     }
 
-    /// Reads a BROAD CSV (columns and units: ../shared/data/README.md; m/s² to g by
-    /// 9.80665).
+    /// Reads a BROAD CSV through `inclino-data` (columns and units:
+    /// ../shared/data/README.md).
     pub fn load_broad(path: &Path) -> Trace {
-        const G: f64 = 9.80665;
-        let text = std::fs::read_to_string(path).unwrap();
-        let mut t = Trace {
+        let rows = inclino_data::read_broad(path).unwrap();
+        Trace {
             name: path.file_name().unwrap().to_string_lossy()[..2].to_string(),
             rate_hz: BROAD_RATE_HZ,
-            acc_g: vec![],
-            gyr: vec![],
-            up: vec![],
-            moving: vec![],
-            acc_saturated: vec![],
-            gyr_saturated: vec![],
-        };
-        for line in text.lines().skip(1) {
-            let c: Vec<Option<f64>> = line.split(',').map(|s| s.trim().parse().ok()).collect();
-            let n = |k: usize| c[k].unwrap();
-            t.acc_g.push([n(1) / G, n(2) / G, n(3) / G]);
-            t.gyr.push([n(4), n(5), n(6)]);
-            t.up.push(match (c[11], c[12], c[13]) {
-                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
-                _ => None,
-            });
-            t.moving.push(n(14) != 0.0);
-            t.acc_saturated.push(false);
-            t.gyr_saturated.push(false);
+            acc_g: rows.iter().map(|r| r.acc_g()).collect(),
+            gyr: rows.iter().map(|r| r.gyr_rad_s).collect(),
+            up: rows.iter().map(|r| r.gt_up).collect(),
+            moving: rows.iter().map(|r| r.moving).collect(),
+            acc_saturated: vec![false; rows.len()],
+            gyr_saturated: vec![false; rows.len()],
         }
-        t
     }
 
     pub fn len(&self) -> usize {
@@ -83,17 +58,9 @@ impl Trace {
     }
 }
 
-/// ../shared/data/broad beside the crate.
-pub fn broad_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/broad")
-}
-
 /// The five BROAD trials, or `None` when ../shared/data/broad is absent.
 pub fn shared_broad() -> Option<Vec<Trace>> {
-    let dir = broad_dir();
-    if !dir.join(BROAD_TRIALS[0]).exists() {
-        return None;
-    }
+    let dir = inclino_data::find_broad_dir()?;
     Some(
         BROAD_TRIALS
             .iter()
