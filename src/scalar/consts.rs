@@ -40,7 +40,7 @@ pub(crate) const fn pow2(e: i32) -> f64 {
 /// `x` rounded to the nearest integer, halves away from zero (as `f64::round`), in `const`
 /// and without `std`.
 pub(crate) const fn round(x: f64) -> f64 {
-    if !(x.abs() < 4.0e15) {
+    if x.is_nan() || x.abs() >= 4.0e15 {
         return x; // already an integer (or NaN / infinite)
     }
     let t = x as i64 as f64; // truncated toward zero
@@ -297,6 +297,7 @@ impl<T: Scalar> Coef<T> {
     /// The product of two coefficients (a per-second coefficient times a time step): for
     /// fixed point one mantissa multiply (16 × 16 → 32 in 16-bit formats) and a shift.
     #[inline]
+    #[allow(clippy::should_implement_trait)] // a named set-up step, not an operator
     pub fn mul(self, o: Self) -> Self {
         match T::FORMAT {
             Format::F32 => Self::raw((self.f32() * o.f32()).to_bits() as i64, 0),
