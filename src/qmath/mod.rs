@@ -37,6 +37,7 @@
 
 pub mod bounds;
 pub mod mul;
+pub(crate) mod shift;
 
 // ---------------------------------------------------------------------------------------------
 // Shared constants. These and each kernel's own (in its file) were generated with mpmath at
@@ -155,10 +156,10 @@ fn mul_hi_u32(a: u32, b: u32) -> u32 {
 fn mul_hi_u32_parts(a: u32, b: u32) -> u32 {
     let (a1, a0) = (a >> 16, a & 0xFFFF);
     let (b1, b0) = (b >> 16, b & 0xFFFF);
-    let p00 = a0 * b0;
-    let p01 = a0 * b1;
-    let p10 = a1 * b0;
-    let p11 = a1 * b1;
+    let p00 = mul::mul_u16_u16_u32(a0 as u16, b0 as u16);
+    let p01 = mul::mul_u16_u16_u32(a0 as u16, b1 as u16);
+    let p10 = mul::mul_u16_u16_u32(a1 as u16, b0 as u16);
+    let p11 = mul::mul_u16_u16_u32(a1 as u16, b1 as u16);
     let mid = (p00 >> 16) + (p01 & 0xFFFF) + (p10 & 0xFFFF);
     p11 + (p01 >> 16) + (p10 >> 16) + (mid >> 16)
 }
@@ -182,10 +183,10 @@ fn mul_hi_round_u32(a: u32, b: u32) -> u32 {
 fn mul_hi_round_u32_parts(a: u32, b: u32) -> u32 {
     let (a1, a0) = (a >> 16, a & 0xFFFF);
     let (b1, b0) = (b >> 16, b & 0xFFFF);
-    let p00 = a0 * b0;
-    let p01 = a0 * b1;
-    let p10 = a1 * b0;
-    let p11 = a1 * b1;
+    let p00 = mul::mul_u16_u16_u32(a0 as u16, b0 as u16);
+    let p01 = mul::mul_u16_u16_u32(a0 as u16, b1 as u16);
+    let p10 = mul::mul_u16_u16_u32(a1 as u16, b0 as u16);
+    let p11 = mul::mul_u16_u16_u32(a1 as u16, b1 as u16);
     let mid = (p00 >> 16) + (p01 & 0xFFFF) + (p10 & 0xFFFF) + 0x8000;
     p11 + (p01 >> 16) + (p10 >> 16) + (mid >> 16)
 }

@@ -26,6 +26,7 @@
 //! | [`mul_u16_u16_u32`] | `mul_u16_u16_u32_avr` | [`mul_u16_u16_u32_portable`] |
 //! | [`mul_i16_u16_i32`] | `mul_i16_u16_i32_avr` | [`mul_i16_u16_i32_portable`] |
 //! | [`mul_i32_i16_hi`] | `mul_i32_i16_hi_avr` (the two asm kernels above) | [`mul_i32_i16_hi_portable`] |
+//! | [`mul_i32_i32_i64`] | the four 16×16 kernels above | [`mul_i32_i32_i64_portable`] |
 //!
 //! [`mul_q_i16`] (rounded, saturating Q-format product) has no twin of its own: it is
 //! [`mul_i16_i16_i32`] followed by a rounded shift and a clamp in plain Rust.
@@ -189,5 +190,101 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
         i16::MIN
     } else {
         r as i16
+    }
+}
+
+/// Exact signed 32×32→64 product `a * b`, without a 64-bit multiply: four 16×16→32
+/// products (the asm kernels on AVR, one `muls` each on the Cortex-M0) and 64-bit adds.
+///
+/// `a = ah 2^16 + al`, `b = bh 2^16 + bl` (`ah`, `bh` signed, `al`, `bl` unsigned):
+/// `a b = ah bh 2^32 + (ah bl + bh al) 2^16 + al bl`. Ranges: `|ah bh| <= 2^30`,
+/// `|ah bl|, |bh al| < 2^31`, `al bl < 2^32`; the exact product is within
+/// `[-2^62 + 2^31, 2^62]`, so every partial sum fits `i64`. Written as `a as i64 * b as i64`
+/// this is a call of `__aeabi_lmul` on the Cortex-M0 and of `__muldi3` (about 600 cycles)
+/// on AVR. On 64-bit hosts the native multiply (the same exact value); elsewhere
+/// [`mul_i32_i32_i64_portable`] on the 16×16 kernels of this module.
+#[inline(always)]
+pub fn mul_i32_i32_i64(a: i32, b: i32) -> i64 {
+    #[cfg(target_pointer_width = "64")]
+    {
+        a as i64 * b as i64
+    }
+    #[cfg(not(target_pointer_width = "64"))]
+    {
+        mul_i32_i32_i64_parts(a, b)
+    }
+}
+
+/// Portable twin and reference of [`mul_i32_i32_i64`]: the four partial products on the
+/// portable 16×16 kernels.
+#[inline(always)]
+pub fn mul_i32_i32_i64_portable(a: i32, b: i32) -> i64 {
+    let (ah, al) = ((a >> 16) as i16, a as u16);
+    let (bh, bl) = ((b >> 16) as i16, b as u16);
+    let hh = mul_i16_i16_i32_portable(ah, bh);
+    let mid = mul_i16_u16_i32_portable(ah, bl) as i64 + mul_i16_u16_i32_portable(bh, al) as i64;
+    ((hh as i64) << 32) + (mid << 16) + mul_u16_u16_u32_portable(al, bl) as i64
+}
+
+/// [`mul_i32_i32_i64_portable`] on this module's dispatching kernels (the asm on AVR).
+#[inline(always)]
+#[cfg_attr(target_pointer_width = "64", allow(dead_code))]
+fn mul_i32_i32_i64_parts(a: i32, b: i32) -> i64 {
+    let (ah, al) = ((a >> 16) as i16, a as u16);
+    let (bh, bl) = ((b >> 16) as i16, b as u16);
+    let hh = mul_i16_i16_i32(ah, bh); // |hh| <= 2^30
+    let mid = mul_i16_u16_i32(ah, bl) as i64 + mul_i16_u16_i32(bh, al) as i64; // |mid| < 2^32
+    ((hh as i64) << 32) + (mid << 16) + mul_u16_u16_u32(al, bl) as i64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(s: &mut u64) -> u64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        *s
+    }
+
+    #[test]
+    fn mul_i32_i32_i64_is_exact() {
+        let edges = [
+            0i32,
+            1,
+            -1,
+            0xFFFF,
+            0x1_0000,
+            -0x1_0000,
+            0x7FFF,
+            0x8000,
+            -0x8000,
+            i32::MAX,
+            i32::MIN,
+            i32::MIN + 1,
+            0x7FFF_0000,
+            -0x7FFF_0001,
+        ];
+        for &a in &edges {
+            for &b in &edges {
+                let want = (a as i128 * b as i128) as i64;
+                assert_eq!(mul_i32_i32_i64_portable(a, b), want, "{a} {b}");
+                assert_eq!(mul_i32_i32_i64_parts(a, b), want, "{a} {b}");
+                assert_eq!(mul_i32_i32_i64(a, b), want, "{a} {b}");
+            }
+        }
+        let mut s = 7u64;
+        for _ in 0..300_000 {
+            let x = lcg(&mut s);
+            let (a, b) = ((x >> 32) as i32, x as i32);
+            // Also small operands (the high halves 0 or -1).
+            let (c, d) = (a >> (x % 24) as u32, b >> ((x >> 8) % 24) as u32);
+            for (a, b) in [(a, b), (c, d), (a, d)] {
+                let want = (a as i128 * b as i128) as i64;
+                assert_eq!(mul_i32_i32_i64_portable(a, b), want, "{a} {b}");
+                assert_eq!(mul_i32_i32_i64_parts(a, b), want, "{a} {b}");
+            }
+        }
     }
 }

@@ -2,6 +2,7 @@
 
 #[cfg(doc)]
 use super::bounds; // the error bounds the documentation links to
+use super::mul::mul_u16_u16_u32;
 use super::mul_hi_round_u32;
 
 /// `2 / (sqrt(k/8) + sqrt((k+1)/8))`, the minimax constant for `1/sqrt(m)` on
@@ -22,10 +23,11 @@ const RSQRT_SEED_Q16: [u16; 24] = [
 #[inline(always)]
 fn rsqrt_newton16(m: u32, y: u32) -> u32 {
     // All three products rounded (not floored), so the residual carries no bias.
-    let p = (y * y + 0x8000) >> 16; // y^2, Q16; y <= 0xFFFF so the sum < 2^32
-    let mp = m * p; // m y^2, Q30, within (1 +- 0.06)^2 of 2^30 for a seeded y
+    // Each product on the 16×16→32 kernel (the callers keep m, y < 2^16).
+    let p = (mul_u16_u16_u32(y as u16, y as u16) + 0x8000) >> 16; // y^2, Q16; y <= 0xFFFF so the sum < 2^32
+    let mp = mul_u16_u16_u32(m as u16, p as u16); // m y^2, Q30, within (1 +- 0.06)^2 of 2^30 for a seeded y
     let e = ((1i32 << 30).wrapping_sub(mp as i32) + (1 << 13)) >> 14; // 1 - m y^2, Q16, |e| < 2^13
-    let corr = (y * e.unsigned_abs() + (1 << 16)) >> 17; // y e / 2, Q16
+    let corr = (mul_u16_u16_u32(y as u16, e.unsigned_abs() as u16) + (1 << 16)) >> 17; // y e / 2, Q16
     let y = if e >= 0 { y + corr } else { y - corr };
     if y > 0xFFFF {
         0xFFFF

@@ -10,7 +10,7 @@ use fixed::{FixedI16, FixedI32};
 /// `$bits` is the backing integer, `$wide` the integer twice as wide (products and the
 /// accumulator, which holds `BITS` guard bits).
 macro_rules! fixed_scalar {
-    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty,
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $shr:path,
      $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
@@ -61,7 +61,9 @@ macro_rules! fixed_scalar {
             }
             #[inline]
             fn mul_s(self, rhs: Self) -> Self {
-                let p = self.to_bits() as $wide * rhs.to_bits() as $wide;
+                // The exact product (|p| <= 2^(2·BITS−2)) on the widening kernel: adding
+                // half an LSB cannot overflow the wide type.
+                let p = $mul(self.to_bits(), rhs.to_bits());
                 let r = (p + (1 << (F::U32 - 1))) >> F::U32;
                 Self::from_bits(sat::<$bits, $wide>(r))
             }
@@ -99,12 +101,17 @@ macro_rules! fixed_scalar {
                 // Shift so the largest component lies in [0.5, 1): exact when
                 // shifting left; a right shift drops bits far below the largest one.
                 let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
-                let s = b.map(|x| shl_signed::<$wide>(x as $wide, shift));
-                let sum = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) >> F::U32; // < 3.0
-                let r = $rsqrt(sum as $bits, F::U32) as $wide; // in (0.57, 2]
-                let unit = s.map(|x| sat::<$bits, $wide>((x * r + (1 << (F::U32 - 1))) >> F::U32));
+                // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
+                let s = b.map(|x| shl_signed::<$wide>(x as $wide, shift) as $bits);
+                // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
+                // inside the narrow type (F <= BITS − 3).
+                let sum = ($mul(s[0], s[0]) + $mul(s[1], s[1]) + $mul(s[2], s[2])) >> F::U32;
+                let sum = sum as $bits;
+                let r = $rsqrt(sum, F::U32); // in (0.57, 2]·2^F
+                let half = 1 << (F::U32 - 1);
+                let unit = s.map(|x| sat::<$bits, $wide>(($mul(x, r) + half) >> F::U32));
                 // |v| = sum · rsqrt(sum), scaled back: no second root.
-                let norm = (sum * r + (1 << (F::U32 - 1))) >> F::U32;
+                let norm = ($mul(sum, r) + half) >> F::U32;
                 let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
                 Some((unit.map(Self::from_bits), Self::from_bits(norm)))
             }
@@ -131,25 +138,28 @@ macro_rules! fixed_scalar {
             fn mul_coef(self, c: Coef<Self>) -> Self {
                 // |mant| < 2^(BITS−1): the product is exact in the wide type, and adding
                 // half an output LSB cannot overflow it.
-                let p = self.to_bits() as $wide * c.mant as $wide;
+                let p = $mul(self.to_bits(), c.mant as $bits);
                 if c.shift >= <$wide>::BITS - 1 {
                     return Self::ZERO; // |p| < 2^(2·BITS−2) ≤ 2^(shift−1): rounds to 0
                 }
-                let half = if c.shift > 0 {
-                    (1 as $wide) << (c.shift - 1)
+                // Rounded as `(floor(p / 2^(shift−1)) + 1) / 2`, the same bits as
+                // `(p + 2^(shift−1)) >> shift`, with no run-time left shift; the run-time
+                // right shift by whole bytes first on AVR ([`crate::qmath::shift`]).
+                let r = if c.shift == 0 {
+                    p
                 } else {
-                    0
+                    ($shr(p, c.shift - 1) + 1) >> 1
                 };
-                Self::from_bits(sat::<$bits, $wide>((p + half) >> c.shift))
+                Self::from_bits(sat::<$bits, $wide>(r))
             }
             #[inline]
             fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
                 // x·mant is in units of 2^−shift raw bits, the accumulator in 2^−BITS raw
                 // bits: shift right by shift − BITS (floor), or left with saturation.
-                let p = x.to_bits() as $wide * c.mant as $wide;
+                let p = $mul(x.to_bits(), c.mant as $bits); // exact: |mant| < 2^(BITS−1)
                 let g = <$bits>::BITS;
                 let term = if c.shift >= g {
-                    p >> (c.shift - g).min(<$wide>::BITS - 1)
+                    $shr(p, (c.shift - g).min(<$wide>::BITS - 1))
                 } else {
                     let k = g - c.shift;
                     let lim = <$wide>::MAX >> k;
@@ -169,9 +179,12 @@ macro_rules! fixed_scalar {
             }
             #[inline]
             fn from_acc(a: Self::Acc) -> Self {
-                // The high half, rounded: always within the backing type.
-                let r = a.saturating_add(1 << (<$bits>::BITS - 1)) >> <$bits>::BITS;
-                Self::from_bits(sat::<$bits, $wide>(r))
+                // `(a + 2^(BITS−1)) >> BITS` saturated, as the high half plus the rounding
+                // bit in the narrow type (the same bits: the sum saturates exactly when the
+                // high half is the largest value and the rounding bit is set).
+                let hi = (a >> <$bits>::BITS) as $bits; // exact: within the narrow type
+                let up = ((a >> (<$bits>::BITS - 1)) & 1) as $bits;
+                Self::from_bits(hi.saturating_add(up))
             }
         }
     };
@@ -244,6 +257,8 @@ fixed_scalar!(
     U29,
     i32,
     i64,
+    crate::qmath::mul::mul_i32_i32_i64,
+    crate::qmath::shift::shr_i64,
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
@@ -256,6 +271,8 @@ fixed_scalar!(
     U13,
     i16,
     i32,
+    crate::qmath::mul::mul_i16_i16_i32,
+    crate::qmath::shift::shr_i32,
     crate::qmath::atan2_i16,
     crate::qmath::sin_cos_i16,
     crate::qmath::sqrt_i16,

@@ -1,0 +1,70 @@
+//! Arithmetic right shifts by a run-time amount, for the per-step coefficients (whose shift
+//! is data, set when the time step changes).
+//!
+//! An 8-bit AVR shifts one bit per instruction and byte, so `v >> k` with a run-time `k`
+//! is a loop of `k` rounds (six cycles a round for an `i32`, more for an `i64`); a shift by
+//! a multiple of 8 is only a choice of registers. Here the whole bytes are taken first (a
+//! branch each), then at most 7 single-bit rounds. Elsewhere (the Cortex-M0 shifts any
+//! amount in one cycle) the plain shift. Both give `floor(v / 2^k)`, bit for bit.
+
+/// `v >> k` (floor), `k` in `0..=31`.
+#[inline(always)]
+pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
+    #[cfg(target_arch = "avr")]
+    {
+        let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
+        let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
+        v >> (k & 7)
+    }
+    #[cfg(not(target_arch = "avr"))]
+    {
+        v >> (k & 31)
+    }
+}
+
+/// `v >> k` (floor), `k` in `0..=63`, without a 64-bit shift routine: whole 32-bit words
+/// first, then a funnel shift of the two halves.
+#[inline(always)]
+pub(crate) fn shr_i64(v: i64, k: u32) -> i64 {
+    let hi = (v >> 32) as i32;
+    let lo = v as u32;
+    if k >= 32 {
+        return shr_i32(hi, k - 32) as i64;
+    }
+    if k == 0 {
+        return v;
+    }
+    // 1 <= k <= 31: the low word takes the low k bits of the high one.
+    let nhi = shr_i32(hi, k);
+    let nlo = (shr_i32(lo as i32, k) as u32 & (u32::MAX >> k)) | ((hi as u32) << (32 - k));
+    ((nhi as i64) << 32) | nlo as i64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shifts_are_floors() {
+        let mut s = 99u64;
+        for _ in 0..100_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = s as i64;
+            let w = (s >> 13) as i32;
+            for k in 0..64 {
+                assert_eq!(shr_i64(v, k), v >> k, "{v} {k}");
+                assert_eq!(shr_i64(v >> 20, k), (v >> 20) >> k);
+            }
+            for k in 0..32 {
+                assert_eq!(shr_i32(w, k), w >> k);
+            }
+        }
+        for &v in &[i64::MIN, i64::MAX, -1, 0, 1] {
+            for k in 0..64 {
+                assert_eq!(shr_i64(v, k), v >> k);
+            }
+        }
+    }
+}
