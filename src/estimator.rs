@@ -554,14 +554,15 @@ pub(crate) fn blend<T: Scalar>(
 pub(crate) struct UnitAcc<T: Scalar> {
     /// `Rest` with guard bits; `Rest` is this rounded.
     pub(crate) acc: [T::Acc; 3],
-    /// `| |R|² − 1 |` below which two Newton steps leave the length within an LSB
-    /// (`2^-(F/4 + 2)`, fixed point only; floats always normalize exactly).
+    /// `| |R|² − 1 |` below which one Newton step leaves the length within an LSB
+    /// (`2^-(F/2 + 1)`, fixed point only; floats always normalize exactly).
     newton_limit: Option<Value<T>>,
 }
 
-/// Newton steps before the last two in one update: from `| |R|² − 1 | ≤ 1/2` three bring
-/// the error below `2^−10`, within the limit of every format.
-const MAX_EXTRA_NEWTON_STEPS: u32 = 3;
+/// Newton steps before the last one in one update: from `| |R|² − 1 | ≤ 1/2` four bring
+/// the error below `2^−21`, within the limit of every format (each step takes an error `e`
+/// to about `−3e²/4`: 1/2, 0.19, 0.026, 5·10⁻⁴, 2·10⁻⁷).
+const MAX_EXTRA_NEWTON_STEPS: u32 = 4;
 
 /// `−1/2` as a coefficient (the Newton step).
 const fn minus_half<T: Scalar>() -> Coef<T> {
@@ -575,7 +576,7 @@ impl<T: Scalar> UnitAcc<T> {
     pub(crate) const fn new() -> Self {
         let newton_limit = match T::FORMAT {
             Format::Fixed { frac, .. } => {
-                Value::from_f64(crate::scalar::pow2(-((frac / 4 + 2) as i32)))
+                Value::from_f64(crate::scalar::pow2(-((frac / 2 + 1) as i32)))
             }
             Format::F32 | Format::F64 => None,
         };
@@ -603,27 +604,23 @@ impl<T: Scalar> UnitAcc<T> {
     }
 
     /// Takes `acc` as the new accumulator and brings it back to unit length: Newton steps
-    /// on the accumulator, `R ← R − R·(|R|² − 1)/2` (each squares the relative error, and
-    /// the guard bits are kept) while `| |R|² − 1 | ≤ 1/2`; beyond that (a huge turn), and
-    /// always for floats, an exact normalization. Returns `Rest`, unchanged from `prev`
-    /// when `acc` is zero or not finite.
+    /// on the accumulator, `R ← R − R·(|R|² − 1)/2` (the `(3 − |R|²)/2` form: each takes a
+    /// length error `e` to about `−3e²/4`, and the guard bits are kept) while
+    /// `| |R|² − 1 | ≤ 1/2`; one step when the error is already below the limit (the usual
+    /// case: a step's turn and correction move the length by far less), more before it
+    /// otherwise. Beyond 1/2 (a huge turn), and always for floats, an exact normalization.
+    /// Returns `Rest`, unchanged from `prev` when `acc` is zero or not finite.
     #[inline]
     pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
         let mut now = acc.map(T::from_acc);
         let mut len_err = dot(now, now).sub_s(T::ONE);
         match self.newton_limit {
             Some(limit) if len_err.abs_s() <= T::ONE.half() => {
-                let half = minus_half::<T>();
-                // Steps until the error is within the limit (at most three from 1/2), then
-                // the two that bring it below an LSB.
+                // A constant: its mantissa and shift fold into the step.
+                let half = const { minus_half::<T>() };
                 let mut extra = 0;
-                let mut last = 0;
-                while last < 2 {
-                    if len_err.abs_s() > limit.get() && extra < MAX_EXTRA_NEWTON_STEPS {
-                        extra += 1;
-                    } else {
-                        last += 1;
-                    }
+                loop {
+                    let last = len_err.abs_s() <= limit.get() || extra >= MAX_EXTRA_NEWTON_STEPS;
                     let [c0, c1, c2] = acc;
                     let [n0, n1, n2] = now;
                     acc = [
@@ -632,6 +629,10 @@ impl<T: Scalar> UnitAcc<T> {
                         T::acc_mul_coef(c2, n2.mul_s(len_err), half),
                     ];
                     now = acc.map(T::from_acc);
+                    if last {
+                        break;
+                    }
+                    extra += 1;
                     len_err = dot(now, now).sub_s(T::ONE);
                 }
                 self.acc = acc;
