@@ -280,7 +280,7 @@ fn sin_cos_i16_imp<const FRAC: u32>(angle: i16) -> (i16, i16) {
     let frac = FRAC;
     // |angle| <= 2^15; |angle| * 20 861 < 2^30. Sign restored at the end as in sin_cos_i32.
     let mag = angle.unsigned_abs() as u32;
-    let t = mag * FRAC_2_PI_Q15;
+    let t = super::mul::mul_u16_u16_u32(mag as u16, FRAC_2_PI_Q15 as u16); // mag <= 2^15, the constant < 2^15
     let q = (((t >> (15 + frac - 1)) + 1) >> 1) as i32; // <= 82
     let r = reduce_q31(mag as i32, q, frac);
     let (s, c) = rotate_q30(r, rotation_iters(frac));

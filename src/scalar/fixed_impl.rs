@@ -122,16 +122,17 @@ macro_rules! fixed_scalar {
                     return None;
                 }
                 let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
+                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
                 let (a, b) = (
-                    shl_signed::<$wide>(a as $wide, shift),
-                    shl_signed::<$wide>(b as $wide, shift),
+                    shl_signed::<$wide>(a as $wide, shift) as $bits,
+                    shl_signed::<$wide>(b as $wide, shift) as $bits,
                 );
-                let sum = (a * a + b * b) >> F::U32; // < 2.0
-                let r = $rsqrt(sum as $bits, F::U32) as $wide;
+                let sum = ($mul(a, a) + $mul(b, b)) >> F::U32; // < 2.0
+                let r = $rsqrt(sum as $bits, F::U32);
                 let half = 1 << (F::U32 - 1);
                 Some((
-                    Self::from_bits(sat::<$bits, $wide>((a * r + half) >> F::U32)),
-                    Self::from_bits(sat::<$bits, $wide>((b * r + half) >> F::U32)),
+                    Self::from_bits(sat::<$bits, $wide>(($mul(a, r) + half) >> F::U32)),
+                    Self::from_bits(sat::<$bits, $wide>(($mul(b, r) + half) >> F::U32)),
                 ))
             }
             #[inline]
