@@ -26,6 +26,21 @@ pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
 /// first, then a funnel shift of the two halves.
 #[inline(always)]
 pub(crate) fn shr_i64(v: i64, k: u32) -> i64 {
+    // AVR: the plain shift until the funnel form is checked on the simulated chip (see
+    // `mul_i32_i32_i64`).
+    #[cfg(target_arch = "avr")]
+    {
+        v >> (k & 63)
+    }
+    #[cfg(not(target_arch = "avr"))]
+    {
+        shr_i64_funnel(v, k)
+    }
+}
+
+#[inline(always)]
+#[cfg_attr(target_arch = "avr", allow(dead_code))]
+fn shr_i64_funnel(v: i64, k: u32) -> i64 {
     let hi = (v >> 32) as i32;
     let lo = v as u32;
     if k >= 32 {
@@ -55,6 +70,7 @@ mod tests {
             let w = (s >> 13) as i32;
             for k in 0..64 {
                 assert_eq!(shr_i64(v, k), v >> k, "{v} {k}");
+                assert_eq!(shr_i64_funnel(v, k), v >> k);
                 assert_eq!(shr_i64(v >> 20, k), (v >> 20) >> k);
             }
             for k in 0..32 {
