@@ -92,7 +92,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         // otherwise (and always for floats) an exact normalization.
         let mut now = acc.map(T::from_acc);
         let mut len_err = dot(now, now).sub_s(T::ONE);
-        let half = minus_half::<T>();
+        let half = const { minus_half::<T>() };
         match self.newton_limit {
             Some(limit) if len_err.abs_s() <= limit.get() => {
                 for _ in 0..2 {
