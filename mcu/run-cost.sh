@@ -7,13 +7,13 @@
 # usage: mcu/run-cost.sh            as root on Debian 12 (installs with apt-get and rustup)
 #        SKIP_INSTALL=1 mcu/run-cost.sh   when the tools are already there
 #        CHIPS="m0 avr" mcu/run-cost.sh   a subset of m0, avr, rv32
+#        ONLY="est-i6f10-* tick-*" mcu/run-cost.sh   a subset of the images (shell patterns)
 # Stable Rust only: the AVR build uses -Zbuild-std=core through RUSTC_BOOTSTRAP=1.
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 MCU=$ROOT/mcu
 OUT=$ROOT/target/cost
 CHIPS=${CHIPS:-"m0 avr rv32"}
-case " $CHIPS " in *" avr "*) CHIPS="$CHIPS avr1284" ;; esac
 T0=$(date +%s)
 say() { printf '== %s (%ss)\n' "$*" $(($(date +%s) - T0)); }
 
@@ -42,7 +42,7 @@ fi
 # The figures must all come from one state of the sources (checked again at the end).
 fingerprint() {
     (cd "$ROOT" && find Cargo.toml Cargo.lock src mcu/Cargo.toml mcu/Cargo.lock mcu/bench-core mcu/data \
-        mcu/m0-fw mcu/avr-fw mcu/rv32-fw -type f -not -path '*/target/*' | sort | xargs cat | cksum)
+        mcu/cost-report mcu/check-no-float.sh mcu/m0-fw mcu/avr-fw mcu/rv32-fw -type f -not -path '*/target/*' | sort | xargs cat | cksum)
 }
 FP=$(fingerprint)
 rm -rf "$OUT/logs" "$OUT/elf"
@@ -50,41 +50,55 @@ mkdir -p "$OUT/logs" "$OUT/elf"
 cd "$MCU"
 
 # --- 2. host side: the library, the report tool, the plugin, the simavr harness ---------
-say "host build (report tool: host checksums)"
+say "host build (cost-report: host checksums)"
 LIB=1
-if ! cargo build -q --release -p bench-core --features inclino,ahrs --example report 2>"$OUT/logs/host-lib.log"; then
+if ! cargo build -q --release -p cost-report 2>"$OUT/logs/host-lib.log"; then
     LIB=0
     echo "!! the library does not build (see $OUT/logs/host-lib.log): measuring primitives and peers only"
-    cargo build -q --release -p bench-core --features ahrs --example report
+    cargo build -q --release -p cost-report --no-default-features
 fi
-REPORT=$MCU/target/release/examples/report
+REPORT=$MCU/target/release/cost-report
 gcc -O2 -Wall -shared -fPIC -o qemu-m0-plugin/libm0cycles.so qemu-m0-plugin/m0cycles.c
 gcc -O2 -Wall -o simavr-harness/cycles simavr-harness/cycles.c -lsimavr
 
-IMAGES="base-f32 base-f64 base-i16f16 base-i8f24 base-i4f28 base-i6f10 base-i4f12 prims-f32
-        prims-f64 prims-i16f16 prims-i8f24 prims-i4f28 prims-i6f10 prims-i4f12 madgwick mahony"
-[ "$LIB" = 1 ] && IMAGES="$IMAGES est-f32 est-f64 est-i16f16 est-i8f24 est-i4f28 est-i6f10 est-i4f12"
+# Every image the harness knows (bench_core::Image: base, one per type and preset of
+# inclino::presets, the timer-fed variants, primitives, peers), or those matching ONLY
+# (shell patterns; the base images are always kept).
+IMAGES=""
+for img in $("$REPORT" images); do
+    keep=${ONLY:+0}
+    case $img in base-*) keep=1 ;; esac
+    for pat in ${ONLY:-}; do
+        # shellcheck disable=SC2254
+        case $img in $pat) keep=1 ;; esac
+    done
+    [ "${keep:-1}" = 1 ] && IMAGES="$IMAGES $img"
+done
 has() { # word list...: whether word is one of the list (any whitespace, newlines included)
     w=$1; shift
     for x in "$@"; do [ "$x" = "$w" ] && return 0; done
     return 1
 }
 feats() { # image [extra] -> cargo features
-    case $1 in prims-*) [ "$LIB" = 1 ] && echo "$1 inclino ${2:-}" && return ;; esac
-    echo "$1 ${2:-}"
+    case $1 in
+        est-* | tick-* | prims-*) [ "$LIB" = 1 ] && echo "inclino ${2:-}" && return ;;
+        madgwick | mahony) echo "ahrs ${2:-}" && return ;;
+    esac
+    echo "${2:-}"
 }
 sizes() { # size tool, elf -> "text<TAB>data<TAB>bss"
     "$1" -B "$2" | awk 'NR==2{printf "%s\t%s\t%s", $1, $2, $3}'
 }
 
 # --- 3. per chip: build each image, run it, record its size -----------------------------
-# Each chip has its own target folder, so the three chains build in parallel.
+# Each chip has its own target folder, so the chains build in parallel.
 m0() {
     export CARGO_TARGET_DIR=$MCU/target/m0
     cd "$MCU/m0-fw"
     for img in $IMAGES; do
         log=$OUT/logs/m0-$img.log
-        cargo build -q --release --features "$(feats "$img")" 2>"$log.build" || { cat "$log.build"; return 1; }
+        BENCH_IMAGE=$img cargo build -q --release --features "$(feats "$img")" 2>"$log.build" ||
+            { cat "$log.build"; return 1; }
         elf=$OUT/elf/m0-$img.elf
         cp "$CARGO_TARGET_DIR/thumbv6m-none-eabi/release/m0-fw" "$elf"
         s=0x$(nm "$elf" | awk '$3=="bench_start"{print $1}')
@@ -97,58 +111,76 @@ m0() {
         printf 'cortex-m0\t%s\t\t%s\t%s\n' "$img" "$log" "$(sizes size "$elf")" >>"$OUT/runs-cortex-m0.tsv"
     done
 }
-# AVR: images that fit the ATmega328P's 32 KB run on it; the estimator images and the float
-# primitive images do not fit (at opt-level 3) and are built for the ATmega1284P instead (same
-# AVR core and instruction timings, 16-bit PC, 128 KB of flash) with base images of their own.
-# Two chains with separate target folders (the two CPUs need separate core builds anyway).
-AVR_BIG=${AVR_BIG:-"est-f32 est-f64 est-i16f16 est-i8f24 est-i4f28 est-i6f10 est-i4f12 prims-f32 prims-f64"}
-avr_one() { # chip image variant: build, run, record
+# AVR: every image is built for the ATmega328P (profile `avr`, opt-level "s") and runs on it
+# when it fits: flash (text + data) <= 32 KB, data + bss <= 2 KB, and no stack overflow in
+# simavr. One that does not is rebuilt for the ATmega1284P (same AVR core and instruction
+# timings, 16-bit PC, 128 KB of flash, 16 KB of SRAM), with the base image of its type built
+# for that chip too (its flash/RAM growth is over that). Why an image did not fit goes to
+# avr-nofit.txt (and into the report).
+AVR_FLASH=32768 AVR_SRAM=2048
+avr_one() { # chip image variant: build, check the fit (328P), run, record; 2: does not fit
     tag=$2${3:++$3}
     log=$OUT/logs/$1-$tag.log
-    if [ "$1" = atmega328p ]; then dir=$MCU/target/avr cpu=; else dir=$MCU/target/avr1284 cpu=atmega1284p; fi
-    CARGO_TARGET_DIR=$dir RUSTFLAGS="-C target-cpu=${cpu:-atmega328p}" RUSTC_BOOTSTRAP=1 \
-        cargo build -q --release --features "$(feats "$2" "$3")" 2>"$log.build" || { cat "$log.build"; return 1; }
-    elf=$OUT/elf/$1-$tag.elf
-    cp "$dir/avr-none/release/avr-fw.elf" "$elf"
-    timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$1" >"$log" 2>&1 || { echo "!! $1 $tag failed"; cat "$log"; }
-    z=$(sizes avr-size "$elf")
-    if [ "$1" = atmega1284p ] && [ "${2#base-}" = "$2" ] && [ "$(echo "$z" | awk '{print $1 + $2}')" -le 32768 ]; then
-        echo "note: $tag fits 32 KB: it could run on the ATmega328P (remove it from AVR_BIG)"
+    if [ "$1" = atmega328p ]; then dir=$MCU/target/avr; else dir=$MCU/target/avr1284; fi
+    if ! BENCH_IMAGE=$2 CARGO_TARGET_DIR=$dir RUSTFLAGS="-C target-cpu=$1" RUSTC_BOOTSTRAP=1 \
+        cargo build -q --profile avr --features "$(feats "$2" "$3")" 2>"$log.build"; then
+        # The linker knows the chip's flash: an image too big for the 328P fails to link.
+        over=$(sed -n "s/.*region .text' overflowed by \([0-9]*\) bytes.*/\1/p" "$log.build" | head -1)
+        if [ "$1" = atmega328p ] && [ -n "$over" ]; then
+            printf '%s: flash %s B over the 32 KB (the link fails)\n' "$tag" "$over" >>"$OUT/avr-nofit.txt"
+            return 2
+        fi
+        cat "$log.build"
+        return 1
     fi
+    elf=$OUT/elf/$1-$tag.elf
+    cp "$dir/avr-none/avr/avr-fw.elf" "$elf"
+    z=$(sizes avr-size "$elf")
+    flash=$(echo "$z" | awk '{print $1 + $2}') ram=$(echo "$z" | awk '{print $2 + $3}')
+    if [ "$1" = atmega328p ] && { [ "$flash" -gt $AVR_FLASH ] || [ "$ram" -ge $AVR_SRAM ]; }; then
+        printf '%s: flash %s B, data + bss %s B\n' "$tag" "$flash" "$ram" >>"$OUT/avr-nofit.txt"
+        return 2
+    fi
+    rc=0
+    timeout 600 "$MCU/simavr-harness/cycles" "$elf" "$1" >"$log" 2>&1 || rc=$?
+    if [ "$1" = atmega328p ] && [ "$rc" = 4 ]; then
+        printf '%s: flash %s B, data + bss %s B, the stack overflows the 2 KB of SRAM (%s)\n' "$tag" \
+            "$flash" "$ram" "$(grep '^stack' "$log")" >>"$OUT/avr-nofit.txt"
+        return 2
+    fi
+    [ "$rc" = 0 ] || { echo "!! $1 $tag failed"; cat "$log"; }
     printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "${3:++avr-libc}" "$log" "$z" >>"$OUT/runs-$1.tsv"
 }
-avr_variants() { # chip images...: each image, plus its avr-libc float variant where it has floats
-    chip=$1; shift
-    cd "$MCU/avr-fw"
-    for img in "$@"; do
-        avr_one "$chip" "$img" "" || return 1
-        case $img in est-f32|prims-f32|madgwick|mahony) avr_one "$chip" "$img" avrlibc || return 1 ;; esac
-    done
+AVR1284_BASES=""
+avr_fit() { # image variant: on the 328P, else on the 1284P
+    rc=0
+    avr_one atmega328p "$1" "$2" || rc=$?
+    [ "$rc" = 2 ] || return "$rc"
+    case $1 in base-*) ;; *)
+        b=base-$(echo "$1" | cut -d- -f2)
+        case $1 in madgwick | mahony) b=base-f32 ;; esac
+        if ! has "$b" $AVR1284_BASES; then
+            avr_one atmega1284p "$b" "" || return 1
+            AVR1284_BASES="$AVR1284_BASES $b"
+        fi ;;
+    esac
+    avr_one atmega1284p "$1" "$2"
 }
 avr() {
-    small=""
-    # shellcheck disable=SC2086
-    for img in $IMAGES; do has "$img" $AVR_BIG || small="$small $img"; done
-    # shellcheck disable=SC2086
-    avr_variants atmega328p $small
-}
-avr1284() {
-    big="" bases=""
-    for img in $AVR_BIG; do
-        # shellcheck disable=SC2086
-        has "$img" $IMAGES || continue
-        big="$big $img"
-        case $img in est-*) bases="$bases base-${img#est-}" ;; esac
+    cd "$MCU/avr-fw"
+    for img in $IMAGES; do
+        avr_fit "$img" "" || return 1
+        # Images with f32 also with avr-libc's float routines.
+        case $img in est-f32-* | prims-f32 | madgwick | mahony) avr_fit "$img" avrlibc || return 1 ;; esac
     done
-    # shellcheck disable=SC2086
-    avr_variants atmega1284p $bases $big
 }
 rv32() {
     export CARGO_TARGET_DIR=$MCU/target/rv32
     cd "$MCU/rv32-fw"
     for img in $IMAGES; do
         log=$OUT/logs/rv32-$img.log
-        cargo build -q --release --features "$(feats "$img")" 2>"$log.build" || { cat "$log.build"; return 1; }
+        BENCH_IMAGE=$img cargo build -q --release --features "$(feats "$img")" 2>"$log.build" ||
+            { cat "$log.build"; return 1; }
         elf=$OUT/elf/rv32-$img.elf
         cp "$CARGO_TARGET_DIR/riscv32imc-unknown-none-elf/release/rv32-fw" "$elf"
         timeout 600 qemu-system-riscv32 -M virt -bios none -nographic -monitor none -serial stdio \
@@ -157,7 +189,7 @@ rv32() {
     done
 }
 
-rm -f "$OUT"/runs-*.tsv
+rm -f "$OUT"/runs-*.tsv "$OUT/avr-nofit.txt" "$OUT/float-check.txt"
 pids=""
 for chip in $CHIPS; do
     say "$chip: build and run its images"
@@ -180,6 +212,30 @@ for chip in $CHIPS; do
 done
 [ "$fail" = 0 ] || exit 1
 
+# No floating point in a fixed-point image: every Q-format base, estimator and timer-fed
+# image, on every chip (mcu/check-no-float.sh prints the offending symbols).
+say "float-symbol check of the Q-format images"
+for chip in $CHIPS; do
+    case $chip in m0) pre=m0 nmt=nm name=cortex-m0 ;; rv32) pre=rv32 nmt=nm name=rv32imc ;;
+        avr) pre="atmega328p atmega1284p" nmt=avr-nm name=AVR ;; *) continue ;; esac
+    elfs=""
+    for p in $pre; do
+        for f in "$OUT"/elf/"$p"-base-i* "$OUT"/elf/"$p"-est-i* "$OUT"/elf/"$p"-tick-i*; do
+            [ -f "$f" ] && elfs="$elfs $f"
+        done
+    done
+    n=$(echo $elfs | wc -w)
+    # shellcheck disable=SC2086
+    if [ "$n" -gt 0 ] && sh "$MCU/check-no-float.sh" "$nmt" $elfs; then
+        echo "$name: $n Q-format images (base, estimator, timer-fed), none links a float symbol" >>"$OUT/float-check.txt"
+    elif [ "$n" -gt 0 ]; then
+        echo "!! $name: a Q-format image links floating point (symbols above)"
+        fail=1
+    fi
+done
+cat "$OUT/float-check.txt" 2>/dev/null || true
+[ "$fail" = 0 ] || exit 1
+
 # --- 4. report: compare checksums with the host, write cost.csv and docs/COST.md ---------
 {
     echo "measured: $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo "${COST_REV:-unknown revision}")"
@@ -194,6 +250,5 @@ if [ "$(fingerprint)" != "$FP" ]; then
     exit 1
 fi
 say "report"
-cargo build -q --release -p bench-core --features "$([ "$LIB" = 1 ] && echo inclino,)ahrs" --example report
 "$REPORT" "$OUT" "$ROOT/docs/COST.md"
 say "done: $OUT/cost.csv, docs/COST.md"

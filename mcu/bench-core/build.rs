@@ -13,6 +13,17 @@ const PRIM_N: usize = 16;
 fn main() {
     println!("cargo:rerun-if-changed={CSV}");
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-env-changed=BENCH_IMAGE");
+    let out_dir = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR"));
+    let selected = match env::var("BENCH_IMAGE") {
+        Ok(name) if !name.trim().is_empty() => format!("Some({})", image_expr(name.trim())),
+        _ => "None".to_string(),
+    };
+    fs::write(
+        out_dir.join("selected.rs"),
+        format!("/// The image named by BENCH_IMAGE.\npub const SELECTED: Option<crate::Image> = {selected};\n"),
+    )
+    .expect("write selected.rs");
     let text = fs::read_to_string(CSV).expect("read the input excerpt");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
@@ -92,8 +103,45 @@ fn main() {
             conv,
         );
     }
-    let path = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR")).join("inputs.rs");
+    let path = out_dir.join("inputs.rs");
     fs::write(path, out).expect("write inputs.rs");
+}
+
+/// The Rust expression of the image named `name` (what `Image`'s `Display` writes:
+/// `base-i6f10`, `est-i6f10-article-cot-sec`, `tick-i16f16-tuned`, `prims-f32`, `madgwick`).
+/// The type and the preset become the variant names of `PrecId` and
+/// `inclino::presets::Preset` (`i6f10` -> `I6F10`, `article-cot-sec` -> `ArticleCotSec`): a
+/// name that is none of them does not compile.
+fn image_expr(name: &str) -> String {
+    let camel = |s: &str| -> String {
+        s.split('-')
+            .map(|w| {
+                let mut c = w.chars();
+                c.next()
+                    .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                    .unwrap_or_default()
+            })
+            .collect()
+    };
+    let mut parts = name.splitn(3, '-');
+    let kind = parts.next().unwrap_or_default();
+    let prec = parts
+        .next()
+        .map(|p| format!("crate::PrecId::{}", p.to_uppercase()));
+    let preset = parts
+        .next()
+        .map(|m| format!("inclino::presets::Preset::{}", camel(m)));
+    match (kind, prec, preset) {
+        ("madgwick", None, None) => "crate::Image::Madgwick".into(),
+        ("mahony", None, None) => "crate::Image::Mahony".into(),
+        ("base", Some(p), None) => format!("crate::Image::Base({p})"),
+        ("prims", Some(p), None) => format!("crate::Image::Prims({p})"),
+        ("est", Some(p), Some(m)) => format!("crate::Image::Est({p}, {m})"),
+        ("tick", Some(p), Some(m)) => format!("crate::Image::Tick({p}, {m})"),
+        _ => format!(
+            "{{ compile_error!(\"BENCH_IMAGE: unknown image {name:?}\"); crate::Image::Madgwick }}"
+        ),
+    }
 }
 
 /// One table `[[raw; width]; len]`. On AVR it lives in flash (its own `.progmem.data.*`

@@ -6,7 +6,11 @@
 use bench_core::{Harness, Label};
 use core::ptr::write_volatile;
 
-bench_core::select_image!();
+/// The image of this build: `BENCH_IMAGE` at build time.
+const IMAGE: bench_core::Image = match bench_core::SELECTED {
+    Some(i) => i,
+    None => panic!("build with BENCH_IMAGE=<image name> (see bench_core::Image)"),
+};
 
 /// GPIOR0 / GPIOR1 (data-space addresses 0x3E / 0x4A): unused by simavr's atmega328p
 /// model, so the harness can hook writes to them.

@@ -1,6 +1,6 @@
 //! Debugging aid: prints the checksums of one image as the host computes them.
 //! usage: trace <image name>   (build with --features trace to get one per step)
-use bench_core::{Harness, Label, IMAGES};
+use bench_core::{Harness, Image, Label};
 struct P;
 impl Harness for P {
     fn start(&mut self, _: &Label) {}
@@ -14,8 +14,14 @@ impl Harness for P {
 }
 fn main() {
     let name = std::env::args().nth(1).unwrap_or_default();
-    match IMAGES.iter().find(|(n, _)| *n == name) {
-        Some(&(_, img)) => bench_core::run(img, &mut P),
+    let mut found = None;
+    Image::each(|i| {
+        if i.to_string() == name {
+            found = Some(i);
+        }
+    });
+    match found {
+        Some(img) => bench_core::run(img, &mut P),
         None => eprintln!("unknown image {name}"),
     }
 }

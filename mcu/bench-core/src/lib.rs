@@ -1,7 +1,7 @@
 //! What the cost firmwares run, shared by every chip and by the host check.
 //!
-//! A firmware picks one [`Image`] at compile time (a cargo feature, see [`select_image!`]) and
-//! calls [`run`] with its own [`Harness`]: the harness marks the start and the end of each
+//! A firmware picks one [`Image`] at compile time (its name in the `BENCH_IMAGE` environment
+//! variable, read by build.rs: [`SELECTED`]) and calls [`run`] with its own [`Harness`]: the harness marks the start and the end of each
 //! timed region (the simulator counts instructions or cycles between the marks) and reports
 //! checksums. The host build of this crate runs the very same code with a recording harness
 //! (`examples/report.rs`), so it knows the label of every region and the checksum every
@@ -30,6 +30,10 @@ mod prims;
 
 /// Sample period of the input sequence, s (BROAD: 285.714 Hz).
 pub const DT_S: f64 = 1.0 / 285.714;
+/// The timer of the timer-fed images ([`Image::Tick`]): 1 MHz.
+pub const TICK_HZ: u32 = 1_000_000;
+/// Its counts per step, alternating around the sequence's 3,500 µs.
+pub const TICKS: [u32; 2] = [3_499, 3_501];
 
 /// Reads row `i` of a table. On AVR the tables live in flash (`.progmem.data.*`) and are
 /// read with avr-libc's `memcpy_P`; elsewhere it is an ordinary load.
@@ -72,6 +76,12 @@ impl Fnv {
     #[inline(never)]
     pub fn word(&mut self, w: u32) {
         self.0 = (self.0 ^ w).wrapping_mul(0x0100_0193);
+    }
+}
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -208,23 +218,55 @@ pub enum PrecId {
     F64,
     /// Q16.16.
     I16F16,
-    /// Q4.28.
-    I4F28,
-    /// Q4.12.
-    I4F12,
     /// Q8.24.
     I8F24,
+    /// Q4.28.
+    I4F28,
     /// Q6.10.
     I6F10,
+    /// Q4.12.
+    I4F12,
 }
 
-/// One firmware image: what it runs.
+impl PrecId {
+    /// Every type, in the order of the reports.
+    pub const ALL: [PrecId; 7] = [
+        PrecId::F32,
+        PrecId::F64,
+        PrecId::I16F16,
+        PrecId::I8F24,
+        PrecId::I4F28,
+        PrecId::I6F10,
+        PrecId::I4F12,
+    ];
+    /// Whether the type is a Q format (no floating point may be linked for it).
+    pub const fn is_fixed(self) -> bool {
+        !matches!(self, PrecId::F32 | PrecId::F64)
+    }
+}
+
+/// The presets whose timer-fed variant ([`Image::Tick`]) is measured, and its types.
+#[cfg(feature = "inclino")]
+pub const TICK_SET: ([PrecId; 2], [inclino::presets::Preset; 2]) = (
+    [PrecId::I16F16, PrecId::I6F10],
+    [
+        inclino::presets::Preset::Rotation,
+        inclino::presets::Preset::Tuned,
+    ],
+);
+
+/// One firmware image: what it runs. Its name ([`core::fmt::Display`]) is what the script
+/// passes in `BENCH_IMAGE` and what the report prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Image {
     /// Only the empty-step loop over the inputs of a type: the flash/RAM baseline.
     Base(PrecId),
-    /// The estimator's update, every mode, for one type.
-    Est(PrecId),
+    /// The estimator's update for one type and one preset, with the constant time step.
+    #[cfg(feature = "inclino")]
+    Est(PrecId, inclino::presets::Preset),
+    /// The same with the time step of a timer (`TickClock::step` every update).
+    #[cfg(feature = "inclino")]
+    Tick(PrecId, inclino::presets::Preset),
     /// Primitives of one type.
     Prims(PrecId),
     /// The ahrs crate's Madgwick IMU update, f32.
@@ -233,86 +275,111 @@ pub enum Image {
     Mahony,
 }
 
-/// Every image, with the name the script and the report use (the cargo feature name).
-pub const IMAGES: [(&str, Image); 23] = [
-    ("base-f32", Image::Base(PrecId::F32)),
-    ("base-f64", Image::Base(PrecId::F64)),
-    ("base-i16f16", Image::Base(PrecId::I16F16)),
-    ("base-i4f28", Image::Base(PrecId::I4F28)),
-    ("base-i4f12", Image::Base(PrecId::I4F12)),
-    ("base-i8f24", Image::Base(PrecId::I8F24)),
-    ("base-i6f10", Image::Base(PrecId::I6F10)),
-    ("est-f32", Image::Est(PrecId::F32)),
-    ("est-f64", Image::Est(PrecId::F64)),
-    ("est-i16f16", Image::Est(PrecId::I16F16)),
-    ("est-i4f28", Image::Est(PrecId::I4F28)),
-    ("est-i4f12", Image::Est(PrecId::I4F12)),
-    ("est-i8f24", Image::Est(PrecId::I8F24)),
-    ("est-i6f10", Image::Est(PrecId::I6F10)),
-    ("prims-f32", Image::Prims(PrecId::F32)),
-    ("prims-f64", Image::Prims(PrecId::F64)),
-    ("prims-i16f16", Image::Prims(PrecId::I16F16)),
-    ("prims-i4f28", Image::Prims(PrecId::I4F28)),
-    ("prims-i4f12", Image::Prims(PrecId::I4F12)),
-    ("prims-i8f24", Image::Prims(PrecId::I8F24)),
-    ("prims-i6f10", Image::Prims(PrecId::I6F10)),
-    ("madgwick", Image::Madgwick),
-    ("mahony", Image::Mahony),
-];
+impl Image {
+    /// Calls `f` with every image, in the order of the reports.
+    pub fn each(mut f: impl FnMut(Image)) {
+        for p in PrecId::ALL {
+            f(Image::Base(p));
+        }
+        #[cfg(feature = "inclino")]
+        for p in PrecId::ALL {
+            for m in inclino::presets::Preset::ALL {
+                f(Image::Est(p, m));
+            }
+        }
+        #[cfg(feature = "inclino")]
+        for p in TICK_SET.0 {
+            for m in TICK_SET.1 {
+                f(Image::Tick(p, m));
+            }
+        }
+        for p in PrecId::ALL {
+            f(Image::Prims(p));
+        }
+        f(Image::Madgwick);
+        f(Image::Mahony);
+    }
 
-/// Defines `const IMAGE: bench_core::Image` from the calling firmware's cargo features
-/// (exactly one of the names in [`IMAGES`]).
-#[macro_export]
-macro_rules! select_image {
-    () => {
-        #[cfg(feature = "base-f32")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::F32);
-        #[cfg(feature = "base-f64")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::F64);
-        #[cfg(feature = "base-i16f16")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I16F16);
-        #[cfg(feature = "base-i4f28")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F28);
-        #[cfg(feature = "base-i4f12")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I4F12);
-        #[cfg(feature = "base-i8f24")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I8F24);
-        #[cfg(feature = "base-i6f10")]
-        const IMAGE: $crate::Image = $crate::Image::Base($crate::PrecId::I6F10);
-        #[cfg(feature = "est-f32")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::F32);
-        #[cfg(feature = "est-f64")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::F64);
-        #[cfg(feature = "est-i16f16")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I16F16);
-        #[cfg(feature = "est-i4f28")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F28);
-        #[cfg(feature = "est-i4f12")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I4F12);
-        #[cfg(feature = "est-i8f24")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I8F24);
-        #[cfg(feature = "est-i6f10")]
-        const IMAGE: $crate::Image = $crate::Image::Est($crate::PrecId::I6F10);
-        #[cfg(feature = "prims-f32")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::F32);
-        #[cfg(feature = "prims-f64")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::F64);
-        #[cfg(feature = "prims-i16f16")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I16F16);
-        #[cfg(feature = "prims-i4f28")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F28);
-        #[cfg(feature = "prims-i4f12")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I4F12);
-        #[cfg(feature = "prims-i8f24")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I8F24);
-        #[cfg(feature = "prims-i6f10")]
-        const IMAGE: $crate::Image = $crate::Image::Prims($crate::PrecId::I6F10);
-        #[cfg(feature = "madgwick")]
-        const IMAGE: $crate::Image = $crate::Image::Madgwick;
-        #[cfg(feature = "mahony")]
-        const IMAGE: $crate::Image = $crate::Image::Mahony;
-    };
+    /// The numeric type of the image.
+    pub const fn prec(self) -> PrecId {
+        match self {
+            Image::Base(p) | Image::Prims(p) => p,
+            #[cfg(feature = "inclino")]
+            Image::Est(p, _) | Image::Tick(p, _) => p,
+            Image::Madgwick | Image::Mahony => PrecId::F32,
+        }
+    }
 }
+
+/// Writes in lower case, with a `-` before every inner capital when `dashes`
+/// (`ArticleCotSec` -> `article-cot-sec`; `I16F16` -> `i16f16` without).
+struct Kebab<'a, 'b> {
+    f: &'a mut core::fmt::Formatter<'b>,
+    dashes: bool,
+    started: bool,
+}
+impl core::fmt::Write for Kebab<'_, '_> {
+    fn write_str(&mut self, s: &str) -> core::fmt::Result {
+        for c in s.chars() {
+            if c.is_ascii_uppercase() && self.started && self.dashes {
+                self.f.write_char('-')?;
+            }
+            self.started = true;
+            self.f.write_char(c.to_ascii_lowercase())?;
+        }
+        Ok(())
+    }
+}
+
+impl core::fmt::Display for Image {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let (kind, p) = match self {
+            Image::Base(p) => ("base", p),
+            #[cfg(feature = "inclino")]
+            Image::Est(p, _) => ("est", p),
+            #[cfg(feature = "inclino")]
+            Image::Tick(p, _) => ("tick", p),
+            Image::Prims(p) => ("prims", p),
+            Image::Madgwick => return f.write_str("madgwick"),
+            Image::Mahony => return f.write_str("mahony"),
+        };
+        write!(f, "{kind}-{}", PrecSlug(*p))?;
+        #[cfg(feature = "inclino")]
+        if let Image::Est(_, m) | Image::Tick(_, m) = self {
+            use core::fmt::Write as _;
+            f.write_char('-')?;
+            let mut k = Kebab {
+                f,
+                dashes: true,
+                started: false,
+            };
+            write!(k, "{m:?}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A type's name in image names: `I16F16` -> `i16f16`.
+struct PrecSlug(PrecId);
+impl core::fmt::Display for PrecSlug {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        use core::fmt::Write as _;
+        let mut k = Kebab {
+            f,
+            dashes: false,
+            started: false,
+        };
+        write!(k, "{:?}", self.0)
+    }
+}
+
+#[allow(missing_docs)]
+mod selected {
+    include!(concat!(env!("OUT_DIR"), "/selected.rs"));
+}
+/// The image a firmware build runs: the one named by the `BENCH_IMAGE` environment variable
+/// at build time (read by build.rs), `None` when it is not set (the host build).
+pub use selected::SELECTED;
 
 /// The per-step output a checksum covers.
 #[derive(Clone, Copy)]
@@ -417,14 +484,30 @@ fn base<P: Prec, H: Harness>(h: &mut H) {
     check_steps::<P, _, H>(h, "empty step", &mut Empty, 4);
 }
 
-#[cfg(feature = "inclino")]
-fn est_image<P: Prec + inclino::Scalar, H: Harness>(h: &mut H) {
-    base::<P, H>(h);
-    est::run::<P, H>(h);
+/// Applies a generic function to the type of `$p`.
+macro_rules! with_prec {
+    ($p:expr, $f:ident :: <_ $(, $g:ty)*>($($arg:expr),*)) => {
+        match $p {
+            PrecId::F32 => $f::<f32 $(, $g)*>($($arg),*),
+            PrecId::F64 => $f::<f64 $(, $g)*>($($arg),*),
+            PrecId::I16F16 => $f::<I16F16 $(, $g)*>($($arg),*),
+            PrecId::I8F24 => $f::<I8F24 $(, $g)*>($($arg),*),
+            PrecId::I4F28 => $f::<I4F28 $(, $g)*>($($arg),*),
+            PrecId::I6F10 => $f::<I6F10 $(, $g)*>($($arg),*),
+            PrecId::I4F12 => $f::<I4F12 $(, $g)*>($($arg),*),
+        }
+    };
 }
-#[cfg(not(feature = "inclino"))]
-fn est_image<P: Prec, H: Harness>(h: &mut H) {
+
+#[cfg(feature = "inclino")]
+#[inline(always)]
+fn est_image<P: Prec + inclino::Scalar, H: Harness>(
+    h: &mut H,
+    preset: inclino::presets::Preset,
+    clock: est::Clock,
+) {
     base::<P, H>(h);
+    est::run::<P, H>(h, preset, clock);
 }
 
 /// Runs one image. `#[inline(always)]` so that, with a constant image, only its code is
@@ -432,24 +515,11 @@ fn est_image<P: Prec, H: Harness>(h: &mut H) {
 #[inline(always)]
 pub fn run<H: Harness>(img: Image, h: &mut H) {
     match img {
-        Image::Base(p) => match p {
-            PrecId::F32 => base::<f32, H>(h),
-            PrecId::F64 => base::<f64, H>(h),
-            PrecId::I16F16 => base::<I16F16, H>(h),
-            PrecId::I4F28 => base::<I4F28, H>(h),
-            PrecId::I4F12 => base::<I4F12, H>(h),
-            PrecId::I8F24 => base::<I8F24, H>(h),
-            PrecId::I6F10 => base::<I6F10, H>(h),
-        },
-        Image::Est(p) => match p {
-            PrecId::F32 => est_image::<f32, H>(h),
-            PrecId::F64 => est_image::<f64, H>(h),
-            PrecId::I16F16 => est_image::<I16F16, H>(h),
-            PrecId::I4F28 => est_image::<I4F28, H>(h),
-            PrecId::I4F12 => est_image::<I4F12, H>(h),
-            PrecId::I8F24 => est_image::<I8F24, H>(h),
-            PrecId::I6F10 => est_image::<I6F10, H>(h),
-        },
+        Image::Base(p) => with_prec!(p, base::<_, H>(h)),
+        #[cfg(feature = "inclino")]
+        Image::Est(p, m) => with_prec!(p, est_image::<_, H>(h, m, est::Clock::Constant)),
+        #[cfg(feature = "inclino")]
+        Image::Tick(p, m) => with_prec!(p, est_image::<_, H>(h, m, est::Clock::Ticks)),
         Image::Prims(p) => match p {
             PrecId::F32 => prims::f32(h),
             PrecId::F64 => prims::f64(h),

@@ -7,7 +7,11 @@ use bench_core::{Harness, Label};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 
-bench_core::select_image!();
+/// The image of this build: `BENCH_IMAGE` at build time.
+const IMAGE: bench_core::Image = match bench_core::SELECTED {
+    Some(i) => i,
+    None => panic!("build with BENCH_IMAGE=<image name> (see bench_core::Image)"),
+};
 
 /// Marker functions: the plugin watches their addresses. Distinct bodies, so the linker
 /// cannot fold them into one address.

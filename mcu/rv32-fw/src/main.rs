@@ -6,7 +6,11 @@ use bench_core::{Harness, Label};
 use core::arch::{asm, global_asm};
 use core::fmt::Write;
 
-bench_core::select_image!();
+/// The image of this build: `BENCH_IMAGE` at build time.
+const IMAGE: bench_core::Image = match bench_core::SELECTED {
+    Some(i) => i,
+    None => panic!("build with BENCH_IMAGE=<image name> (see bench_core::Image)"),
+};
 
 global_asm!(
     r#"
