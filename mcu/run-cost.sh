@@ -8,6 +8,7 @@
 #        SKIP_INSTALL=1 mcu/run-cost.sh   when the tools are already there
 #        CHIPS="m0 avr" mcu/run-cost.sh   a subset of m0, avr, rv32
 #        ONLY="est-i6f10-* tick-*" mcu/run-cost.sh   a subset of the images (shell patterns)
+#        AVR_OPT=s mcu/run-cost.sh        the AVR images at another opt-level
 # Stable Rust only: the AVR build uses -Zbuild-std=core through RUSTC_BOOTSTRAP=1.
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -118,6 +119,9 @@ m0() {
 # for that chip too (its flash/RAM growth is over that). Why an image did not fit goes to
 # avr-nofit.txt (and into the report).
 AVR_FLASH=32768 AVR_SRAM=2048
+# AVR_OPT overrides the opt-level of the avr profile (mcu/Cargo.toml) for a comparison.
+AVR_OPT=${AVR_OPT:-$(sed -n '/^\[profile.avr\]/,/^\[/s/^opt-level = "\(.*\)"/\1/p' "$MCU/Cargo.toml")}
+export CARGO_PROFILE_AVR_OPT_LEVEL=$AVR_OPT
 avr_one() { # chip image variant: build, check the fit (328P), run, record; 2: does not fit
     tag=$2${3:++$3}
     log=$OUT/logs/$1-$tag.log
@@ -240,6 +244,7 @@ cat "$OUT/float-check.txt" 2>/dev/null || true
 {
     echo "measured: $(git -C "$ROOT" describe --always --dirty 2>/dev/null || echo "${COST_REV:-unknown revision}")"
     rustc --version
+    echo "profiles (mcu/Cargo.toml): release (opt-level 3) for Cortex-M0 and RV32, avr (opt-level \"$AVR_OPT\") for AVR"
     qemu-system-arm --version | head -1
     echo "simavr $(dpkg-query -W -f '${Version}' simavr 2>/dev/null || echo '?'), avr-gcc $(avr-gcc -dumpversion), avr-libc $(dpkg-query -W -f '${Version}' avr-libc 2>/dev/null || echo '?')"
     echo "run-cost.sh: $(($(date +%s) - T0)) s from its start to the report ($(nproc) CPUs; install step $([ "${SKIP_INSTALL:-0}" = 1 ] && echo skipped || echo included))"

@@ -515,14 +515,16 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
     writeln!(w, "built in `const` items (`TimeStep::from_seconds` of the sequence's period, evaluated by the")?;
     writeln!(w, "compiler). Flash and RAM are the growth of that image (`size`: text + data, data + bss) over the")?;
     writeln!(w, "base image of the same type (input table and harness, empty step): what the estimator adds.")?;
-    writeln!(w, "The estimator state is on the stack, not in them: *AVR stack* is the deepest stack during the")?;
+    writeln!(w, "The estimator state is on the stack (on AVR, RAM added is `.data`: constants the code reads,")?;
+    writeln!(w, "which AVR code reads from SRAM unless they are placed in flash): *AVR stack* is the deepest stack during the")?;
     writeln!(w, "timed steps, bytes below the stack pointer at the region's start (simavr samples SP after every")?;
     writeln!(w, "instruction). Primitive figures are per call over 16 operand sets × 4, minus an empty call of")?;
-    writeln!(w, "the same shape. Profiles (`mcu/Cargo.toml`): `release` (opt-level 3, fat LTO, codegen-units 1)")?;
     writeln!(
         w,
-        "for Cortex-M0 and RV32, `avr` (the same at opt-level \"s\") for AVR."
+        "the same shape. Profiles (`mcu/Cargo.toml`): `release` (fat LTO, codegen-units 1) for"
     )?;
+    writeln!(w, "Cortex-M0 and RV32, `avr` (the same at its own opt-level) for AVR; the opt-levels of this run")?;
+    writeln!(w, "are listed at the end.")?;
     writeln!(w)?;
     writeln!(w, "Bit-for-bit check: every firmware printed a checksum (FNV-1a over the raw bits of every output)")?;
     writeln!(
@@ -801,9 +803,9 @@ fn aims(w: &mut String, rows: &[Row], failures: bool) -> fmt::Result {
             let x = f.per / q.per;
             writeln!(
                 w,
-                "| tuned preset: I16F16 against f32 with avr-libc | ATmega328P | {x:.2}× faster ({} against {} cycles){} | ≥ 2× | {} |",
-                fmt(Some(q.per)),
+                "| tuned preset: I16F16 against f32 with avr-libc | ATmega328P | f32 / I16F16 = {x:.2} ({} cycles against {}){} | ≥ 2 | {} |",
                 fmt(Some(f.per)),
+                fmt(Some(q.per)),
                 if qm.is_empty() && fm.is_empty() { "" } else { " ²" },
                 verdict(x >= 2.0)
             )?;
