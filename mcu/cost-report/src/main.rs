@@ -68,6 +68,8 @@ struct Row {
     ram: Option<i64>,
     /// AVR: deepest stack in the region, bytes below the SP at its start.
     stack: Option<u64>,
+    /// Position of its image in the list of images (the order of the report).
+    order: usize,
 }
 
 /// What a simulator printed.
@@ -179,6 +181,7 @@ fn main() {
         rows: &rows,
         runs: &runs,
         stacks: &stacks,
+        all: &all,
         checked,
         envtext: &envtext,
         floats: &floats,
@@ -240,7 +243,8 @@ fn measure(runs: &[Run], all: &[(String, Image)]) -> Measured {
         .collect();
 
     for r in runs {
-        let Some(&(_, img)) = all.iter().find(|(n, _)| *n == r.image) else {
+        let Some((order, &(_, img))) = all.iter().enumerate().find(|(_, (n, _))| *n == r.image)
+        else {
             errors.push(format!("{} {}: unknown image", r.chip, r.image));
             continue;
         };
@@ -331,11 +335,14 @@ fn measure(runs: &[Run], all: &[(String, Image)]) -> Measured {
                         flash: flash.filter(|_| step),
                         ram: ram.filter(|_| step),
                         stack: m.get("stack").copied(),
+                        order,
                     });
                 }
             }
         }
     }
+    // Image order (stable: within an image, the order of runs.tsv).
+    rows.sort_by_key(|r| r.order);
     (rows, checked, crashes, errors, stacks)
 }
 
@@ -456,6 +463,7 @@ struct Ctx<'a> {
     rows: &'a [Row],
     runs: &'a [Run],
     stacks: &'a BTreeMap<String, u64>,
+    all: &'a [(String, Image)],
     checked: usize,
     envtext: &'a str,
     floats: &'a str,
@@ -608,7 +616,7 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
             opt(m0c.and_then(|r| r.ram)),
             opt(a.and_then(|r| r.ram)),
             a.and_then(|r| r.stack)
-                .map(|v| v.to_string())
+                .map(|v| group(v as i64))
                 .unwrap_or("–".into())
         )?;
     }
@@ -889,11 +897,13 @@ fn ticks(w: &mut String, rows: &[Row]) -> fmt::Result {
 
 /// Whole AVR images: which run on the ATmega328P, and their size.
 fn avr_images(w: &mut String, c: &Ctx<'_>) -> fmt::Result {
-    let avr: Vec<&Run> = c
+    let mut avr: Vec<&Run> = c
         .runs
         .iter()
         .filter(|r| r.chip.starts_with("atmega") && !r.image.starts_with("prims-"))
         .collect();
+    let order = |name: &str| c.all.iter().position(|(n, _)| n == name);
+    avr.sort_by_key(|r| (order(&r.image), r.variant.clone(), r.chip != "atmega328p"));
     if avr.is_empty() {
         return Ok(());
     }
