@@ -56,6 +56,9 @@ LIB=1
 if ! cargo build -q --release -p cost-report 2>"$OUT/logs/host-lib.log"; then
     LIB=0
     echo "!! the library does not build (see $OUT/logs/host-lib.log): measuring primitives and peers only"
+    cat "$OUT/logs/host-lib.log"
+    # In CI a harness that cannot build the estimator is a failure, not a smaller table.
+    if [ "${CI:-}" = true ]; then exit 1; fi
     cargo build -q --release -p cost-report --no-default-features
 fi
 REPORT=$MCU/target/release/cost-report

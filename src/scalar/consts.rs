@@ -417,7 +417,8 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn to_q16(self) -> u32 {
         match T::FORMAT {
-            Format::F32 => sat_q16(self.f32() as f64),
+            // In f32 itself: an f64 conversion would link soft f64 into an f32 image.
+            Format::F32 => (self.f32() * 65536.0 + 0.5) as u32,
             Format::F64 => sat_q16(self.f64()),
             Format::Fixed { .. } => {
                 if self.mant <= 0 {

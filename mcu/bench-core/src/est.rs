@@ -127,5 +127,8 @@ pub fn run<P: Prec + Scalar, H: Harness>(h: &mut H, preset: Preset, clock: Clock
         }
         Preset::Rotation => one::<P, _, H>(h, preset, const { presets::rotation::<P>() }, clock),
         Preset::Tuned => one::<P, _, H>(h, preset, const { presets::tuned::<P>() }, clock),
+        Preset::Recommended => {
+            one::<P, _, H>(h, preset, const { presets::recommended::<P>() }, clock)
+        }
     }
 }

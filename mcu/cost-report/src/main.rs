@@ -737,7 +737,7 @@ fn aims(w: &mut String, rows: &[Row], failures: bool) -> fmt::Result {
     // (what, precisions, modes, M0 cycles, AVR cycles, M0 flash, AVR flash)
     type Aim<'a> = (&'a str, &'a [&'a str], &'a [&'a str], f64, f64, f64, f64);
     let article = ["article SinTan", "article CotSec"];
-    let cases: [Aim<'_>; 3] = [
+    let cases: [Aim<'_>; 4] = [
         (
             "rotation preset, 16-bit Q",
             &Q16,
@@ -751,6 +751,15 @@ fn aims(w: &mut String, rows: &[Row], failures: bool) -> fmt::Result {
             "tuned preset, 16-bit Q",
             &Q16,
             &["Config::rotation()"],
+            700.0,
+            3500.0,
+            kb(4.0),
+            kb(8.0),
+        ),
+        (
+            "recommended preset, 16-bit Q",
+            &Q16,
+            &["recommended"],
             700.0,
             3500.0,
             kb(4.0),
