@@ -1,12 +1,11 @@
 //! Turns the committed BROAD excerpt into the raw bits of every numeric type, on the host,
-//! so that no float conversion runs on the target. Accelerations m/s² -> g (/ 9.80665),
+//! so that no float conversion runs on the target. Accelerations m/s² -> g (by inclino-data's standard gravity),
 //! rates stay in rad/s. Fixed-point values round to nearest and saturate (`fixed`'s
 //! `saturating_from_num`), floats round to nearest (`as f32`).
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use std::{env, fmt::Write as _, fs, path::PathBuf};
 
 const CSV: &str = "../data/broad_01_slow_rotation_rows22800-23055.csv";
-const G: f64 = 9.80665;
 /// Operand sets for the primitive benchmarks: one every PRIM_STRIDE samples.
 const PRIM_N: usize = 16;
 
@@ -24,20 +23,14 @@ fn main() {
         format!("/// The image named by BENCH_IMAGE.\npub const SELECTED: Option<crate::Image> = {selected};\n"),
     )
     .expect("write selected.rs");
-    let text = fs::read_to_string(CSV).expect("read the input excerpt");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
-    let cols = ["acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"].map(col);
-    let rows: Vec<[f64; 6]> = lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            let mut v = cols.map(|c| f[c].trim().parse::<f64>().expect("number"));
-            for a in &mut v[..3] {
-                *a /= G;
-            }
-            v
+    // The shared BROAD reader (m/s² to g by standard gravity, the study's and the tests' own).
+    let rows: Vec<[f64; 6]> = inclino_data::read_sensors(std::path::Path::new(CSV))
+        .expect("read the input excerpt")
+        .into_iter()
+        .map(|r| {
+            let [ax, ay, az] = r.acc_g();
+            let [gx, gy, gz] = r.gyr_rad_s;
+            [ax, ay, az, gx, gy, gz]
         })
         .collect();
     let n = rows.len();
