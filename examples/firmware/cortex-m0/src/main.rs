@@ -9,6 +9,8 @@
 #![no_std]
 #![no_main]
 
+// The stub I²C bus and the IMU driver, shared by both examples (copy it with the example).
+#[path = "../../common/imu.rs"]
 mod imu;
 
 use core::fmt::Write;
