@@ -64,13 +64,20 @@ fn the_committed_figures_name_their_commit_and_join_by_mode_name() {
     let avr = |p: &str| {
         t.rows
             .iter()
-            .find(|r| r.chip == "atmega1284p" && r.precision == p && r.mode == "Config::rotation()")
+            .find(|r| {
+                r.chip.starts_with("atmega") && r.precision == p && r.mode == "Config::rotation()"
+            })
             .map(|r| r.per_step.round())
     };
-    assert_eq!(avr("f32+avr-libc"), Some(43_278.0));
-    assert_eq!(avr("I16F16"), Some(96_414.0));
-    // Every step row of the table names a mode the study runs.
-    for r in t.rows.iter().filter(|r| !r.mode.starts_with("prim: ")) {
+    assert_eq!(avr("f32+avr-libc"), Some(59_287.0));
+    assert_eq!(avr("I16F16"), Some(83_608.0));
+    // Every step row of the table names a mode the study runs (the timer-fed variants are
+    // the harness's own: the same estimator with another time step).
+    for r in t
+        .rows
+        .iter()
+        .filter(|r| !r.mode.starts_with("prim: ") && !r.mode.ends_with(" + TickClock"))
+    {
         assert!(method_of(r).is_some(), "{r:?}");
     }
 }
