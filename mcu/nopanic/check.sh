@@ -10,7 +10,11 @@ for profile in release release-s release-z; do
         echo "no panic path: links at profile $profile"
     else
         grep -E "undefined symbol|inclino_has_a_panic_path|error" build.log | head -20
-        echo "!! a panic path survives at profile $profile"
+        if grep -q inclino_has_a_panic_path build.log; then
+            echo "!! a panic path survives at profile $profile"
+        else
+            echo "!! the proof image does not build at profile $profile (see above)"
+        fi
         exit 1
     fi
 done

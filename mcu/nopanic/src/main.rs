@@ -14,6 +14,7 @@ use cortex_m_rt::entry;
 use inclino::fixed::types::{I16F16, I3F13, I3F29, I8F8};
 use inclino::presets::{self, Preset, Visitor};
 use inclino::qmath;
+use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::scalar::{Coef, CountCoef, Value};
 use inclino::units::{AnalogChannel, Converter, Converter3, DigitalChannel};
 use inclino::{
@@ -104,6 +105,9 @@ fn entry_points<T: Scalar>(s: &mut Src) {
     out((T::atan2(a, b), a.sin_cos(), a.sqrt(), a.is_finite(), a.to_f64()));
     out((T::from_f64(s.f64()), T::normalize3(s.v()), T::normalize2(a, b)));
     out(inclino::estimator::acos(a));
+    let up: [T; 3] = s.v();
+    out((inclino::angles::roll_pitch(up), inclino::angles::gravity(up)));
+    out(inclino::angles::linear_acceleration(s.v(), up));
     // Compile-time values, called at run time.
     let c = Coef::<T>::from_f64(s.f64());
     let r = Coef::<T>::from_ratio(s.u32(), s.u32());
@@ -142,8 +146,11 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         Converter::<T>::digital(&dch, s.f64()),
     ) {
         out((x.convert(s.i32()), x.convert_clamped(s.i32()), y.convert(s.u32() as i16)));
-        let c3 = Converter3 { axes: [x, y, x] };
+        let c3 = Converter3::new(x, y, x);
         out(c3.convert([s.i32(), s.i32(), s.i32()]));
+        out(c3.convert_clamped([s.u32() as i16, s.u32() as i16, s.u32() as i16]));
+        let d3 = Converter3::<T>::digital(&DigitalChannel::gyro_2000dps(), s.f64());
+        out(d3.map(|c| c.convert_clamped([s.i32(), s.i32(), s.i32()])));
     }
     // Settings and estimators.
     let bias = GyroBias {
@@ -184,10 +191,42 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         gyro_bias: if s.bool() { Some(bias) } else { None },
         accel_gate_g: s.opt(),
         accel_lpf_s: s.opt(),
+        bias_tracking: if s.bool() {
+            Some(BiasTracking {
+                rest_rate_rad_s: s.f64(),
+                rest_filter_s: s.f64(),
+                rest_accel_g: s.opt(),
+                rest_time_s: s.f64(),
+                rest_tau_s: s.f64(),
+                motion_tau_s: s.opt(),
+                motion_tau_after_rest_s: s.opt(),
+                max_bias_rad_s: s.f64(),
+            })
+        } else {
+            None
+        },
+        rejection: if s.bool() {
+            Some(Rejection {
+                max_angle_deg: s.f64(),
+                max_norm_error_g: s.opt(),
+                recovery_s: s.f64(),
+            })
+        } else {
+            None
+        },
+        sensor_range: if s.bool() {
+            Some(SensorRange {
+                accel_full_scale_g: s.f64(),
+                gyro_full_scale_rad_s: s.f64(),
+            })
+        } else {
+            None
+        },
     };
     if let Ok(mut est) = cfg.build::<T>() {
         drive(s, &mut est);
         out((est.set_state(s.v(), s.v()), est.inclination(), est.projection_angles()));
+        out((est.roll_pitch(), est.gravity(), est.linear_acceleration(s.v())));
         est.set_gyro_bias(s.v());
         out(est.gyro_bias());
         est.reset();
