@@ -14,13 +14,12 @@ use cortex_m_rt::entry;
 use inclino::fixed::types::{I16F16, I3F13, I3F29, I8F8};
 use inclino::presets::{self, Preset, Visitor};
 use inclino::qmath;
-use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::scalar::{Coef, CountCoef, Value};
+use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::units::{AnalogChannel, Converter, Converter3, DigitalChannel};
 use inclino::{
-    AccelGate, AccelLowPass, Article, AxisMap, BiasEstimator, Config, Estimator, Form,
-    GyroBias, GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep,
-    Trapezoid, Weight,
+    AccelGate, AccelLowPass, Article, AxisMap, BiasEstimator, Config, Estimator, Form, GyroBias,
+    GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep, Trapezoid, Weight,
 };
 
 extern "C" {
@@ -101,19 +100,51 @@ fn drive<T: Scalar, E: TiltFilter<T>>(s: &mut Src, est: &mut E) {
 fn entry_points<T: Scalar>(s: &mut Src) {
     // Scalar.
     let (a, b): (T, T) = (s.t(), s.t());
-    out((a.add_s(b), a.sub_s(b), a.mul_s(b), a.neg_s(), a.abs_s(), a.half()));
-    out((T::atan2(a, b), a.sin_cos(), a.sqrt(), a.is_finite(), a.to_f64()));
-    out((T::from_f64(s.f64()), T::normalize3(s.v()), T::normalize2(a, b)));
+    out((
+        a.add_s(b),
+        a.sub_s(b),
+        a.mul_s(b),
+        a.neg_s(),
+        a.abs_s(),
+        a.half(),
+    ));
+    out((
+        T::atan2(a, b),
+        a.sin_cos(),
+        a.sqrt(),
+        a.is_finite(),
+        a.to_f64(),
+    ));
+    out((
+        T::from_f64(s.f64()),
+        T::normalize3(s.v()),
+        T::normalize2(a, b),
+    ));
     out(inclino::estimator::acos(a));
     let up: [T; 3] = s.v();
-    out((inclino::angles::roll_pitch(up), inclino::angles::gravity(up)));
+    out((
+        inclino::angles::roll_pitch(up),
+        inclino::angles::gravity(up),
+    ));
     out(inclino::angles::linear_acceleration(s.v(), up));
     // Compile-time values, called at run time.
     let c = Coef::<T>::from_f64(s.f64());
     let r = Coef::<T>::from_ratio(s.u32(), s.u32());
-    out((c, r, Value::<T>::from_f64(s.f64()).map(Value::get), Value::new(a)));
+    out((
+        c,
+        r,
+        Value::<T>::from_f64(s.f64()).map(Value::get),
+        Value::new(a),
+    ));
     if let (Some(c), Some(r)) = (c, r) {
-        out((c.times(r), c.min_one(), c.one_minus(), c.double(), c.to_q16(), c.to_f64()));
+        out((
+            c.times(r),
+            c.min_one(),
+            c.one_minus(),
+            c.double(),
+            c.to_q16(),
+            c.to_f64(),
+        ));
         out((c.mul_count(s.u32()), c.is_positive(), a.mul_coef(c)));
         out(T::acc_mul_coef(a.to_acc(), b, c));
         out(T::from_acc(T::acc_mul_coef(T::to_acc(a), b, r)));
@@ -123,7 +154,10 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         out(k.apply(s.i32()));
     }
     // Time.
-    out((TimeStep::<T>::from_hz(s.u32()), TimeStep::<T>::from_value(a)));
+    out((
+        TimeStep::<T>::from_hz(s.u32()),
+        TimeStep::<T>::from_value(a),
+    ));
     if let Ok(clock) = TickClock::<T>::new(s.u32()) {
         out(clock.step(s.u32()).map(|d| d.seconds()));
     }
@@ -145,7 +179,11 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         Converter::<T>::analog(&ach, s.f64()),
         Converter::<T>::digital(&dch, s.f64()),
     ) {
-        out((x.convert(s.i32()), x.convert_clamped(s.i32()), y.convert(s.u32() as i16)));
+        out((
+            x.convert(s.i32()),
+            x.convert_clamped(s.i32()),
+            y.convert(s.u32() as i16),
+        ));
         let c3 = Converter3::new(x, y, x);
         out(c3.convert([s.i32(), s.i32(), s.i32()]));
         out(c3.convert_clamped([s.u32() as i16, s.u32() as i16, s.u32() as i16]));
@@ -225,8 +263,16 @@ fn entry_points<T: Scalar>(s: &mut Src) {
     };
     if let Ok(mut est) = cfg.build::<T>() {
         drive(s, &mut est);
-        out((est.set_state(s.v(), s.v()), est.inclination(), est.projection_angles()));
-        out((est.roll_pitch(), est.gravity(), est.linear_acceleration(s.v())));
+        out((
+            est.set_state(s.v(), s.v()),
+            est.inclination(),
+            est.projection_angles(),
+        ));
+        out((
+            est.roll_pitch(),
+            est.gravity(),
+            est.linear_acceleration(s.v()),
+        ));
         est.set_gyro_bias(s.v());
         out(est.gyro_bias());
         est.reset();
@@ -256,15 +302,26 @@ fn entry_points<T: Scalar>(s: &mut Src) {
     for p in Preset::ALL {
         out(p.visit::<T, _>(&mut Run(s)));
     }
-    out((presets::article::<T>().is_ok(), presets::tuned::<T>().is_ok()));
+    out((
+        presets::article::<T>().is_ok(),
+        presets::tuned::<T>().is_ok(),
+    ));
 }
 
 fn kernels(s: &mut Src) {
     let (a, b, f) = (s.i32(), s.i32(), s.u32());
-    out((qmath::atan2_i32(a, b, f), qmath::sin_cos_i32(a, f), qmath::sqrt_i32(a, f)));
+    out((
+        qmath::atan2_i32(a, b, f),
+        qmath::sin_cos_i32(a, f),
+        qmath::sqrt_i32(a, f),
+    ));
     out(qmath::rsqrt_i32(a, f));
     let (a, b) = (a as i16, b as i16);
-    out((qmath::atan2_i16(a, b, f), qmath::sin_cos_i16(a, f), qmath::sqrt_i16(a, f)));
+    out((
+        qmath::atan2_i16(a, b, f),
+        qmath::sin_cos_i16(a, f),
+        qmath::sqrt_i16(a, f),
+    ));
     out(qmath::rsqrt_i16(a, f));
 }
 
