@@ -44,7 +44,7 @@ impl Setting {
             weight: Weight::TimeConstant(self.tau),
             accel_lpf_s: self.lpf,
             accel_gate_g: self.gate,
-            gyro_bias: self.bias.then(GyroBias::default),
+            gyro_bias: self.bias.then(|| GyroBias::default().into()),
             trapezoid: self.trapezoid,
             ..Config::ROTATION
         }

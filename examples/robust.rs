@@ -28,11 +28,14 @@ fn explore(broad: &[Trace], suite: &[Trace]) {
         cands.push((
             format!("rest {rate} rad/s for {time} s"),
             Config {
-                bias_tracking: Some(BiasTracking {
-                    rest_rate_rad_s: rate,
-                    rest_time_s: time,
-                    ..BiasTracking::DEFAULT
-                }),
+                gyro_bias: Some(
+                    BiasTracking {
+                        rest_rate_rad_s: rate,
+                        rest_time_s: time,
+                        ..BiasTracking::DEFAULT
+                    }
+                    .into(),
+                ),
                 ..Config::RECOMMENDED
             },
         ));
@@ -98,11 +101,14 @@ fn loo_grid() -> Vec<(Option<f64>, Option<f64>)> {
 
 fn with_motion(m: Option<f64>, r: Option<f64>) -> Config {
     Config {
-        bias_tracking: Some(BiasTracking {
-            motion_tau_s: m,
-            motion_tau_after_rest_s: r,
-            ..BiasTracking::DEFAULT
-        }),
+        gyro_bias: Some(
+            BiasTracking {
+                motion_tau_s: m,
+                motion_tau_after_rest_s: r,
+                ..BiasTracking::DEFAULT
+            }
+            .into(),
+        ),
         ..Config::RECOMMENDED
     }
 }

@@ -20,7 +20,7 @@
 
 use fixed::types::*;
 use inclino::scalar::Format;
-use inclino::{Config, GyroBias, ModeConfig, Scalar, TickClock, TimeStep, Weight};
+use inclino::{BiasConfig, Config, GyroBias, ModeConfig, Scalar, TickClock, TimeStep, Weight};
 use std::process::ExitCode;
 
 /// A small deterministic generator (splitmix64).
@@ -80,10 +80,12 @@ fn random_config(r: &mut Rng) -> Config {
             Weight::TimeConstant(r.range(0.05, 2.0))
         },
         trapezoid: r.pick(2) == 0,
-        gyro_bias: (r.pick(2) == 0).then(|| GyroBias {
-            startup_s: r.range(0.0, 2.0),
-            online_tau_s: (r.pick(2) == 0).then(|| r.range(1.0, 50.0)),
-            ..GyroBias::DEFAULT
+        gyro_bias: (r.pick(2) == 0).then(|| {
+            BiasConfig::AtRest(GyroBias {
+                startup_s: r.range(0.0, 2.0),
+                online_tau_s: (r.pick(2) == 0).then(|| r.range(1.0, 50.0)),
+                ..GyroBias::DEFAULT
+            })
         }),
         accel_gate_g: (r.pick(3) == 0).then(|| r.range(0.05, 0.5)),
         accel_lpf_s: (r.pick(2) == 0).then(|| r.range(0.1, 3.0)),
@@ -99,7 +101,7 @@ trait WithStages {
 impl WithStages for Config {
     fn with_stages_of(mut self, r: &mut Rng) -> Self {
         if self.gyro_bias.is_none() && r.pick(3) == 0 {
-            self.bias_tracking = Some(inclino::stages::BiasTracking::DEFAULT);
+            self.gyro_bias = Some(inclino::stages::BiasTracking::DEFAULT.into());
         }
         if r.pick(3) == 0 {
             self.rejection = Some(inclino::stages::Rejection::DEFAULT);

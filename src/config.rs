@@ -47,6 +47,27 @@ impl ModeConfig {
     };
 }
 
+/// Which bias stage, with its settings: one at most, by construction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BiasConfig {
+    /// A start-up calibration and an online update at rest ([`BiasEstimator`]).
+    AtRest(GyroBias),
+    /// Rest detected on the gyro, the bias corrected at rest and in motion ([`BiasTracker`]).
+    Tracking(BiasTracking),
+}
+
+impl From<GyroBias> for BiasConfig {
+    fn from(b: GyroBias) -> Self {
+        BiasConfig::AtRest(b)
+    }
+}
+
+impl From<BiasTracking> for BiasConfig {
+    fn from(b: BiasTracking) -> Self {
+        BiasConfig::Tracking(b)
+    }
+}
+
 /// Estimator settings, validated by [`Config::build`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -56,16 +77,14 @@ pub struct Config {
     pub weight: Weight,
     /// Integrate the mean of this and the previous rate ([`Trapezoid`]).
     pub trapezoid: bool,
-    /// Estimate and subtract the gyro bias ([`BiasEstimator`]; `None`: rates as given).
-    pub gyro_bias: Option<GyroBias>,
+    /// Estimate and subtract the gyro bias, by one of the two bias stages (`None`: rates
+    /// as given).
+    pub gyro_bias: Option<BiasConfig>,
     /// Ignore the accelerometer where `||Racc| − 1|` exceeds this, g ([`AccelGate`]).
     pub accel_gate_g: Option<f64>,
     /// Low-pass the accelerometer with this time constant, s, in the gyro-turned frame
     /// ([`AccelLowPass`]).
     pub accel_lpf_s: Option<f64>,
-    /// Track the gyro bias at rest (gyro alone) and in motion ([`BiasTracker`]; instead of
-    /// `gyro_bias`: both at once is [`ConfigError::BiasTracking`]).
-    pub bias_tracking: Option<BiasTracking>,
     /// Reject accelerometer samples that disagree with the gyro, with recovery
     /// ([`AccelRejection`]).
     pub rejection: Option<Rejection>,
@@ -83,7 +102,6 @@ impl Config {
         gyro_bias: None,
         accel_gate_g: None,
         accel_lpf_s: None,
-        bias_tracking: None,
         rejection: None,
         sensor_range: None,
     };
@@ -95,10 +113,9 @@ impl Config {
         mode: ModeConfig::Rotation,
         weight: Weight::TimeConstant(1.0),
         trapezoid: true,
-        gyro_bias: Some(GyroBias::DEFAULT),
+        gyro_bias: Some(BiasConfig::AtRest(GyroBias::DEFAULT)),
         accel_gate_g: None,
         accel_lpf_s: Some(1.5),
-        bias_tracking: None,
         rejection: None,
         sensor_range: None,
     };
@@ -108,8 +125,7 @@ impl Config {
     /// start-up calibration, and the range check ([`SensorRange::DEFAULT`]: ±16 g,
     /// ±2000 deg/s).
     pub const RECOMMENDED: Config = Config {
-        gyro_bias: None,
-        bias_tracking: Some(BiasTracking::DEFAULT),
+        gyro_bias: Some(BiasConfig::Tracking(BiasTracking::DEFAULT)),
         sensor_range: Some(SensorRange::DEFAULT),
         ..Config::ROTATION
     };
@@ -132,17 +148,16 @@ impl Config {
             },
             ModeConfig::Rotation => AnyMode::Rotation(Rotation::new()),
         };
-        let bias = match (self.gyro_bias, self.bias_tracking) {
-            (Some(_), Some(_)) => return Err(ConfigError::BiasTracking),
-            (Some(b), None) => match BiasEstimator::new(b) {
+        let bias = match self.gyro_bias {
+            Some(BiasConfig::AtRest(b)) => match BiasEstimator::new(b) {
                 Ok(b) => Some(AnyBias::Rest(b)),
                 Err(e) => return Err(e),
             },
-            (None, Some(b)) => match BiasTracker::new(b) {
+            Some(BiasConfig::Tracking(b)) => match BiasTracker::new(b) {
                 Ok(b) => Some(AnyBias::Tracking(b)),
                 Err(e) => return Err(e),
             },
-            (None, None) => None,
+            None => None,
         };
         let rejection = match self.rejection {
             Some(r) => match AccelRejection::new(r) {

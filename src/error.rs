@@ -51,7 +51,7 @@ pub enum ConfigError {
     /// negative or not finite.
     Sensitivity,
     /// A bias-tracking setting is out of its range (see
-    /// [`BiasTracking`](crate::stages::BiasTracking)), or two bias stages are chosen at once.
+    /// [`BiasTracking`](crate::stages::BiasTracking)).
     BiasTracking,
     /// A sensor full scale is not finite and > 0.
     SensorRange,
@@ -97,7 +97,7 @@ impl ConfigError {
             ConfigError::ZeroLevel => "zero level must be finite and within the ADC range",
             ConfigError::Sensitivity => "sensitivity and output factor must be finite and > 0",
             ConfigError::BiasTracking => {
-                "bias-tracking settings must be finite and > 0 (rest time >= 0), one bias stage"
+                "bias-tracking settings must be finite and > 0 (rest time >= 0)"
             }
             ConfigError::SensorRange => "sensor full scales must be finite and > 0",
             ConfigError::NotRepresentable => "constants do not fit the numeric type",

@@ -72,7 +72,7 @@ pub mod time;
 pub mod units;
 
 pub use article::{Article, AxisMap, Form, GyroChannel};
-pub use config::{AnyBias, AnyMode, Config, DynEstimator, DynGate, ModeConfig};
+pub use config::{AnyBias, AnyMode, BiasConfig, Config, DynEstimator, DynGate, ModeConfig};
 pub use error::{ConfigError, ReadingError};
 pub use estimator::{Estimator, Mode, Output, TiltFilter, Weight};
 pub use rotation::Rotation;

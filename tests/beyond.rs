@@ -98,10 +98,13 @@ fn yaw_alone_does_not_tilt() {
 fn start_up_calibration_finds_a_constant_bias() {
     let bias = [0.01, -0.02, 0.005]; // rad/s
     let cfg = Config {
-        gyro_bias: Some(GyroBias {
-            online_tau_s: None,
-            ..GyroBias::default()
-        }),
+        gyro_bias: Some(
+            GyroBias {
+                online_tau_s: None,
+                ..GyroBias::default()
+            }
+            .into(),
+        ),
         ..Config::rotation()
     };
     for dt_s in [0.01, 0.001] {
@@ -287,7 +290,7 @@ fn bad_settings_of_the_new_modes_are_rejected() {
     ] {
         assert_eq!(
             e(Config {
-                gyro_bias: Some(bad),
+                gyro_bias: Some(bad.into()),
                 ..r
             }),
             Some(ConfigError::GyroBias),

@@ -338,7 +338,7 @@ macro_rules! properties {
                         mode: if rot { ModeConfig::Rotation } else { article_mode_config(form, thr) },
                         weight: weight(w, time_constant_s),
                         trapezoid, accel_lpf_s, accel_gate_g,
-                        gyro_bias: bias.then(GyroBias::default),
+                        gyro_bias: bias.then(|| GyroBias::default().into()),
                         ..Config::ARTICLE
                     };
                     let mut est = build_any::<$t>(&cfg)?;

@@ -155,10 +155,13 @@ fn float_accel_norm_is_finite_for_huge_samples() {
 #[test]
 fn negative_zero_startup_is_accepted() {
     let cfg = Config {
-        gyro_bias: Some(inclino::GyroBias {
-            startup_s: -0.0,
-            ..inclino::GyroBias::DEFAULT
-        }),
+        gyro_bias: Some(
+            inclino::GyroBias {
+                startup_s: -0.0,
+                ..inclino::GyroBias::DEFAULT
+            }
+            .into(),
+        ),
         ..Config::ROTATION
     };
     assert!(cfg.build::<I4F12>().is_ok());

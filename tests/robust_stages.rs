@@ -89,12 +89,19 @@ fn bad_settings_are_errors() {
             Some(ConfigError::SensorRange)
         );
     }
-    // Two bias stages at once.
-    let both = Config {
-        gyro_bias: Some(inclino::GyroBias::DEFAULT),
+    // Two bias stages at once cannot be written: `Config::gyro_bias` holds one
+    // `BiasConfig`. A bad tracker setting is its own error.
+    let bad = Config {
+        gyro_bias: Some(
+            inclino::stages::BiasTracking {
+                rest_tau_s: -1.0,
+                ..inclino::stages::BiasTracking::DEFAULT
+            }
+            .into(),
+        ),
         ..Config::RECOMMENDED
     };
-    assert_eq!(both.build::<f32>().err(), Some(ConfigError::BiasTracking));
+    assert_eq!(bad.build::<f32>().err(), Some(ConfigError::BiasTracking));
     // A 16-bit format holds the defaults (thresholds clamp to the type's range).
     assert!(presets::recommended::<I6F10>().is_ok());
     assert!(RangeCheck::<I6F10>::new(SensorRange::DEFAULT).is_ok());

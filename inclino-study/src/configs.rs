@@ -9,7 +9,7 @@ use std::time::Instant;
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::presets::Preset;
 use inclino::{
-    AxisMap, Config, DynEstimator, Form, GyroBias, ModeConfig, Scalar, TimeStep, Weight,
+    AxisMap, BiasConfig, Config, DynEstimator, Form, GyroBias, ModeConfig, Scalar, TimeStep, Weight,
 };
 
 use crate::data::Recording;
@@ -147,7 +147,7 @@ impl Variant {
         if let ModeConfig::Article { rz_threshold, .. } = c.mode {
             v.push(format!("rz={rz_threshold}"));
         }
-        if let Some(b) = c.gyro_bias {
+        if let Some(BiasConfig::AtRest(b)) = c.gyro_bias {
             if b == GyroBias::default() {
                 v.push("bias=on".into());
             } else {
@@ -164,7 +164,7 @@ impl Variant {
         if let Some(l) = c.accel_lpf_s {
             v.push(format!("lpf={l}s"));
         }
-        if c.bias_tracking.is_some() {
+        if let Some(BiasConfig::Tracking(_)) = c.gyro_bias {
             v.push("tracker=on".into());
         }
         if c.rejection.is_some() {
@@ -275,13 +275,13 @@ pub fn grid() -> Vec<Variant> {
             c.trapezoid = true;
             set_article(c, None, Some(0.1))
         }),
-        a.with(|c| c.gyro_bias = Some(GyroBias::default())),
+        a.with(|c| c.gyro_bias = Some(GyroBias::default().into())),
         a.with(|c| c.accel_gate_g = Some(0.1)),
         a.with_tau(1.0),
         r,
         r.with(|c| c.trapezoid = true),
         r1,
-        r1.with(|c| c.gyro_bias = Some(GyroBias::default())),
+        r1.with(|c| c.gyro_bias = Some(GyroBias::default().into())),
         r1.with(|c| c.accel_lpf_s = Some(1.5)),
         r1.with(|c| c.accel_gate_g = Some(0.1)),
         tuned.with(|c| c.gyro_bias = None),

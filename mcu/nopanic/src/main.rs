@@ -18,8 +18,9 @@ use inclino::scalar::{Coef, CountCoef, Value};
 use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::units::{AnalogChannel, Converter, Converter3, DigitalChannel};
 use inclino::{
-    AccelGate, AccelLowPass, Article, AxisMap, BiasEstimator, Config, Estimator, Form, GyroBias,
-    GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep, Trapezoid, Weight,
+    AccelGate, AccelLowPass, Article, AxisMap, BiasConfig, BiasEstimator, Config, Estimator, Form,
+    GyroBias, GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep,
+    Trapezoid, Weight,
 };
 
 extern "C" {
@@ -226,11 +227,10 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         },
         weight,
         trapezoid: s.bool(),
-        gyro_bias: if s.bool() { Some(bias) } else { None },
-        accel_gate_g: s.opt(),
-        accel_lpf_s: s.opt(),
-        bias_tracking: if s.bool() {
-            Some(BiasTracking {
+        gyro_bias: if s.bool() {
+            Some(BiasConfig::AtRest(bias))
+        } else if s.bool() {
+            Some(BiasConfig::Tracking(BiasTracking {
                 rest_rate_rad_s: s.f64(),
                 rest_filter_s: s.f64(),
                 rest_accel_g: s.opt(),
@@ -239,10 +239,12 @@ fn entry_points<T: Scalar>(s: &mut Src) {
                 motion_tau_s: s.opt(),
                 motion_tau_after_rest_s: s.opt(),
                 max_bias_rad_s: s.f64(),
-            })
+            }))
         } else {
             None
         },
+        accel_gate_g: s.opt(),
+        accel_lpf_s: s.opt(),
         rejection: if s.bool() {
             Some(Rejection {
                 max_angle_deg: s.f64(),
