@@ -161,15 +161,21 @@ impl<T: Scalar> Article<T> {
     /// step `dt`, or `None` when the fallback applies (`|RzEst(n−1)|`, or `|cos|` of an
     /// integrated angle, below the threshold).
     pub fn rgyro(&self, rest: [T; 3], rates: [T; 2], dt: Coef<T>) -> Option<[T; 3]> {
+        let [rate_axz, rate_ayz] = rates;
+        self.rgyro_turned(rest, [rate_axz.mul_coef(dt), rate_ayz.mul_coef(dt)])
+    }
+
+    /// [`Article::rgyro`] from the angle increments `[RateAxz·T, RateAyz·T]`, rad.
+    fn rgyro_turned(&self, rest: [T; 3], increments: [T; 2]) -> Option<[T; 3]> {
         let [rx, ry, rz] = rest;
         let thr = self.rz_threshold.get();
         if rz.abs_s() < thr {
             return None;
         }
         // 1-2. Axz(n) = atan2(RxEst, RzEst) + RateAxz·T, likewise Ayz.
-        let [rate_axz, rate_ayz] = rates;
-        let axz = T::atan2(rx, rz).add_s(rate_axz.mul_coef(dt));
-        let ayz = T::atan2(ry, rz).add_s(rate_ayz.mul_coef(dt));
+        let [d_axz, d_ayz] = increments;
+        let axz = T::atan2(rx, rz).add_s(d_axz);
+        let ayz = T::atan2(ry, rz).add_s(d_ayz);
         let (s1, c1) = axz.sin_cos();
         let (s2, c2) = ayz.sin_cos();
         if c1.abs_s() < thr || c2.abs_s() < thr {
@@ -224,13 +230,12 @@ impl<T: Scalar> Mode<T> for Article<T> {
             None => (None, false),
             Some(w) => {
                 let [rate_axz, rate_ayz] = self.map_rates(w);
-                let unchanged = rate_axz.mul_coef(k.dt) == T::ZERO
-                    && rate_ayz.mul_coef(k.dt) == T::ZERO
-                    && prev[2].abs_s() >= self.rz_threshold.get();
+                let d = [rate_axz.mul_coef(k.dt), rate_ayz.mul_coef(k.dt)];
+                let unchanged = d == [T::ZERO; 2] && prev[2].abs_s() >= self.rz_threshold.get();
                 if unchanged {
                     (None, false)
                 } else {
-                    match self.rgyro(prev, [rate_axz, rate_ayz], k.dt) {
+                    match self.rgyro_turned(prev, d) {
                         Some(r) => (Some(r), false),
                         None => (None, true), // the fallback: Rgyro = Rest(n−1)
                     }

@@ -248,7 +248,6 @@ mod tests {
             .map(|e| e as &dyn Error)
             .chain(READING_ERRORS.iter().map(|e| e as &dyn Error))
             .collect();
-        assert_eq!(errors.len(), CONFIG_ERRORS.len() + READING_ERRORS.len());
         for e in errors {
             assert!(e.source().is_none());
             assert!(!e.to_string().is_empty());

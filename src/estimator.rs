@@ -688,6 +688,15 @@ impl<T: Scalar> UnitAcc<T> {
     }
 }
 
+/// Every component of `v` within `±limit` (and finite: `<=` is false for NaN): what a
+/// stage's filtered vector must satisfy to keep its meaning.
+#[inline]
+pub(crate) fn within<T: Scalar>(v: [T; 3], limit: Value<T>) -> bool {
+    let lim = limit.get();
+    let [x, y, z] = v;
+    x.abs_s() <= lim && y.abs_s() <= lim && z.abs_s() <= lim
+}
+
 /// `a − b`, per component.
 #[inline]
 pub(crate) fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {

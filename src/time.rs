@@ -74,8 +74,9 @@ impl<T: Scalar> TimeStep<T> {
     }
 }
 
+/// A step that rounded to a zero coefficient (a positive step too small for the format).
 const fn coef_is_zero<T: Scalar>(c: Coef<T>) -> bool {
-    c.mant == 0 || (c.mant as u64 & 0x7fff_ffff_ffff_ffff) == 0
+    c.mant == 0
 }
 
 /// A timer: turns a count of ticks into a [`TimeStep`] by one integer multiply.

@@ -2,9 +2,10 @@
 //! the same bits as its run-time settings (`Preset::config().build()`): one code, two forms.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::presets::{self, ArticleSeed, PlainRotation, Preset, Recommended, Tuned, Visitor};
-use inclino::scalar::Format;
 use inclino::{const_ok, Config, Output, Scalar, TickClock, TiltFilter};
 
 // Each preset in a `const` for f32, f64, I16F16 and I6F10: that these compile is the test
@@ -109,19 +110,11 @@ impl<T: Scalar> Visitor<T> for Runner {
     }
 }
 
-fn name<T: Scalar>() -> String {
-    match T::FORMAT {
-        Format::Fixed { bits, frac } => format!("I{}F{frac}", bits - frac),
-        Format::F32 => "f32".into(),
-        Format::F64 => "f64".into(),
-    }
-}
-
 /// Every preset: its static type (through `Preset::visit`) and its `DynEstimator` give
 /// bit-identical outputs, step by step.
 fn static_equals_dynamic<T: Scalar>() {
     for preset in Preset::ALL {
-        let label = format!("{} {}", name::<T>(), preset.name());
+        let label = format!("{} {}", common::type_name::<T>(), preset.name());
         let fixed = preset.visit::<T, _>(&mut Runner).unwrap();
         let dynamic = run(preset.config().build::<T>().unwrap());
         assert_eq!(fixed.len(), dynamic.len());
@@ -154,7 +147,7 @@ fn static_presets_give_the_bits_of_their_run_time_settings() {
 fn const_equals_run_time<T: Scalar, E: TiltFilter<T> + Copy>(konst: E, preset: Preset) {
     let a = run(konst);
     let b = run(preset.config().build::<T>().unwrap());
-    let label = format!("{} {}", name::<T>(), preset.name());
+    let label = format!("{} {}", common::type_name::<T>(), preset.name());
     for (n, (x, y)) in a.iter().zip(&b).enumerate() {
         assert_eq!(bits(x), bits(y), "{label}: step {n}");
     }

@@ -18,15 +18,6 @@ fn mant_bits<T: Scalar>() -> i32 {
     }
 }
 
-/// The type's name as the docs write it (f32, I16F16, ...).
-fn name<T: Scalar>() -> String {
-    match T::FORMAT {
-        Format::Fixed { bits, frac } => format!("I{}F{frac}", bits - frac),
-        Format::F32 => "f32".into(),
-        Format::F64 => "f64".into(),
-    }
-}
-
 /// One LSB of a coefficient of value `v` (> 0) in `T`.
 fn coef_lsb<T: Scalar>(v: f64) -> f64 {
     2f64.powi(v.log2().floor() as i32 + 1 - mant_bits::<T>())
@@ -63,7 +54,7 @@ fn ratio_within_half_lsb<T: Scalar>() {
         }
         ratios.push((a.min(b), a.max(b)));
     }
-    let name = name::<T>();
+    let name = common::type_name::<T>();
     let mut worst: f64 = 0.0;
     for (n, d) in ratios {
         let want = n as f64 / d as f64;
@@ -97,7 +88,7 @@ fn coef_from_ratio_is_the_ratio_rounded_to_nearest() {
 }
 
 fn from_hz_is_one_over_the_rate<T: Scalar>() {
-    let name = name::<T>();
+    let name = common::type_name::<T>();
     for hz in [1, 2, 50, 100, 200, 285, 400, 1000, 3200, 1_000_000] {
         let dt = TimeStep::<T>::from_hz(hz).unwrap();
         let want = 1.0 / hz as f64;
@@ -131,7 +122,7 @@ fn time_step_from_hz() {
 }
 
 fn tick_clock<T: Scalar>() {
-    let name = name::<T>();
+    let name = common::type_name::<T>();
     let clock = TickClock::<T>::new(1_000_000).unwrap();
     // 0 ticks and more than 1 s are errors; exactly 1 s is not.
     assert_eq!(clock.step(0), Err(ConfigError::TimeStep), "{name}");
@@ -220,7 +211,7 @@ fn ticks_vs_seconds<T: Scalar, E: TiltFilter<T> + Copy>(est: E) -> f64 {
 /// Changing tick counts give the estimate of the equivalent steps in seconds, within the
 /// bound of one step against f64 in tests/properties.rs (64 LSB or eps of angle; f64: 1e-12).
 fn ticks_match_seconds<T: Scalar>(bound_deg: f64) {
-    let name = name::<T>();
+    let name = common::type_name::<T>();
     let article = ticks_vs_seconds::<T, _>(presets::article::<T>().unwrap());
     let tuned = ticks_vs_seconds::<T, _>(presets::tuned::<T>().unwrap());
     println!("{name}: ticks vs seconds, worst deg: article {article:e}, tuned {tuned:e}");

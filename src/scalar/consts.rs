@@ -97,6 +97,30 @@ impl<T: Scalar> Value<T> {
         })
     }
 
+    /// The integer `n` in `T`, saturated to `T`'s range (a limit such as 4 g holds even in a
+    /// format whose range is below it).
+    pub const fn saturating_int(n: i32) -> Self {
+        let raw = match T::FORMAT {
+            Format::F32 => (n as f32).to_bits() as i64,
+            Format::F64 => (n as f64).to_bits() as i64,
+            Format::Fixed { bits, frac } => {
+                let max = (1i64 << (bits - 1)) - 1;
+                let v = (n as i64) << frac;
+                if v > max {
+                    max
+                } else if v < -max - 1 {
+                    -max - 1
+                } else {
+                    v
+                }
+            }
+        };
+        Value {
+            raw,
+            _t: PhantomData,
+        }
+    }
+
     /// The value as `T` (free: a reinterpretation of bits).
     #[inline(always)]
     pub fn get(self) -> T {

@@ -3,8 +3,8 @@
 
 use super::AccelFilter;
 use crate::error::ConfigError;
-use crate::estimator::{turn, StepCoefs, Turn};
-use crate::scalar::{Coef, Scalar};
+use crate::estimator::{turn, within, StepCoefs, Turn};
+use crate::scalar::{Coef, Scalar, Value};
 
 /// Low-passes the accelerometer with a time constant, in a frame turned with the gyro, and
 /// votes for the filtered direction.
@@ -37,20 +37,6 @@ impl<T: Scalar> AccelLowPass<T> {
 /// gravity plus a slow acceleration).
 const LIMIT_G: i32 = 4;
 
-/// Every component finite and within ±[`LIMIT_G`].
-#[inline]
-fn within_limit<T: Scalar>(v: [T; 3]) -> bool {
-    let mut lim = T::ONE;
-    let mut i = 1;
-    while i < LIMIT_G {
-        lim = lim.add_s(T::ONE);
-        i += 1;
-    }
-    let [x, y, z] = v;
-    // `<=` is false for NaN.
-    x.abs_s() <= lim && y.abs_s() <= lim && z.abs_s() <= lim
-}
-
 impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     fn turns(&self) -> bool {
         true
@@ -77,15 +63,17 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         // The second-order turn lengthens the vector by about |ω·T|⁴/8 per step, and a
         // float can overflow: a filtered vector beyond LIMIT g (or not finite) has lost its
         // meaning, and restarts from the sample (or from Rest when there is none).
-        if !within_limit(lpf.map(T::from_acc)) {
-            lpf = match unit {
-                Some(_) if within_limit(accel) => accel,
+        let limit = const { Value::saturating_int(LIMIT_G) };
+        let mut now = lpf.map(T::from_acc);
+        if !within(now, limit) {
+            now = match unit {
+                Some(_) if within(accel, limit) => accel,
                 _ => rest,
-            }
-            .map(T::to_acc);
+            };
+            lpf = now.map(T::to_acc);
         }
         let vote = if usable {
-            let [n0, n1, n2] = lpf.map(T::from_acc);
+            let [n0, n1, n2] = now;
             let [a0, a1, a2] = accel;
             let [l0, l1, l2] = lpf;
             lpf = [

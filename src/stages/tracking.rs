@@ -6,7 +6,7 @@
 use super::bias::q16;
 use super::GyroStage;
 use crate::error::ConfigError;
-use crate::estimator::{cross, sub3, StepCoefs};
+use crate::estimator::{cross, sub3, within, StepCoefs};
 use crate::scalar::{Coef, Scalar, Value};
 
 /// The settings of [`BiasTracker`], in physical units.
@@ -271,10 +271,16 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         // A float low-pass fed a huge reading can overflow and stay NaN, or take minutes to
         // come back, which would keep the rest test false: beyond what a sensor reads
         // (4 g, 64 rad/s) it restarts from the reading instead.
-        if !within(self.lpf.map(T::from_acc), 64) {
+        if !within(
+            self.lpf.map(T::from_acc),
+            const { Value::saturating_int(64) },
+        ) {
             self.lpf = gyro.map(T::to_acc);
         }
-        if !within(self.acc_lpf.map(T::from_acc), 4) {
+        if !within(
+            self.acc_lpf.map(T::from_acc),
+            const { Value::saturating_int(4) },
+        ) {
             if let Some((a, _)) = accel {
                 self.acc_lpf = a.map(T::to_acc);
             }
@@ -355,18 +361,4 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.at_rest = false;
         self.started = false;
     }
-}
-
-/// Every component finite and within ±`limit` (saturating at the type's range; `<=` is
-/// false for NaN).
-#[inline]
-fn within<T: Scalar>(v: [T; 3], limit: i32) -> bool {
-    let mut lim = T::ONE;
-    let mut i = 1;
-    while i < limit {
-        lim = lim.add_s(T::ONE);
-        i += 1;
-    }
-    let [x, y, z] = v;
-    x.abs_s() <= lim && y.abs_s() <= lim && z.abs_s() <= lim
 }

@@ -169,3 +169,13 @@ pub fn article_mode_config(form: Form, rz_threshold: f64) -> inclino::ModeConfig
         axis_map: inclino::AxisMap::RIGHT_HANDED,
     }
 }
+
+/// A numeric type's name as the docs write it (f32, I16F16, ...).
+pub fn type_name<T: inclino::Scalar>() -> String {
+    use inclino::scalar::Format;
+    match T::FORMAT {
+        Format::Fixed { bits, frac } => format!("I{}F{frac}", bits - frac),
+        Format::F32 => "f32".into(),
+        Format::F64 => "f64".into(),
+    }
+}
