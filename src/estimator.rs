@@ -47,8 +47,8 @@ pub enum Weight {
 /// The weight as coefficients: constant, or per second (times the step).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum WeightCoef<T: Scalar> {
-    /// `1/(1 + wGyro)` and `wGyro/(1 + wGyro)`.
-    Constant { w_acc: Coef<T>, w_gyr: Coef<T> },
+    /// `1/(1 + wGyro)`.
+    Constant(Coef<T>),
     /// `1/τ`, per second.
     PerSecond(Coef<T>),
 }
@@ -60,12 +60,9 @@ impl Weight {
                 if !(w.is_finite() && w >= 0.0) {
                     return Err(ConfigError::WGyro);
                 }
-                match (
-                    Coef::from_f64(1.0 / (1.0 + w)),
-                    Coef::from_f64(w / (1.0 + w)),
-                ) {
-                    (Some(w_acc), Some(w_gyr)) => Ok(WeightCoef::Constant { w_acc, w_gyr }),
-                    _ => Err(ConfigError::NotRepresentable),
+                match Coef::from_f64(1.0 / (1.0 + w)) {
+                    Some(w_acc) => Ok(WeightCoef::Constant(w_acc)),
+                    None => Err(ConfigError::NotRepresentable),
                 }
             }
             Weight::TimeConstant(tau) => {
@@ -91,10 +88,9 @@ pub struct StepCoefs<T: Scalar> {
     pub two_dt: Coef<T>,
     /// `T` as unsigned Q16.16 seconds (time counters).
     pub dt_q16: u32,
-    /// The accelerometer's weight `1/(1 + wGyro)` (or `T/τ`).
+    /// The accelerometer's weight `1/(1 + wGyro)` (or `T/τ`); the gyro's is one minus it,
+    /// applied as `Rgyro + wa·(Racc − Rgyro)`.
     pub w_acc: Coef<T>,
-    /// The gyro's weight `wGyro/(1 + wGyro)` (or `1 − T/τ`).
-    pub w_gyr: Coef<T>,
 }
 
 /// The gyro rates of one step in the two forms a turn of a vector uses.
@@ -227,7 +223,6 @@ impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
                 two_dt: Coef::ZERO,
                 dt_q16: 0,
                 w_acc: Coef::ZERO,
-                w_gyr: Coef::ZERO,
             },
             rest: [T::ZERO, T::ZERO, T::ONE],
             initialized: false,
@@ -318,19 +313,15 @@ where
             return;
         }
         let d = dt.coef;
-        let (w_acc, w_gyr) = match self.weight {
-            WeightCoef::Constant { w_acc, w_gyr } => (w_acc, w_gyr),
-            WeightCoef::PerSecond(rate) => {
-                let w = rate.times(d).min_one();
-                (w, w.one_minus())
-            }
+        let w_acc = match self.weight {
+            WeightCoef::Constant(w_acc) => w_acc,
+            WeightCoef::PerSecond(rate) => rate.times(d).min_one(),
         };
         self.k = StepCoefs {
             dt: d,
             two_dt: d.double(),
             dt_q16: d.to_q16().max(1),
             w_acc,
-            w_gyr,
         };
         self.bias.retime(&self.k);
         self.lowpass.retime(&self.k);
@@ -558,31 +549,6 @@ where
     }
     fn rest(&self) -> [T; 3] {
         self.rest
-    }
-}
-
-/// Steps 6–7 of the article: `Rest(n) = (Racc·1 + Rgyro·wGyro) / (1 + wGyro)`, normalized
-/// (`Rest(n) = Rgyro` without a vote).
-#[inline]
-pub(crate) fn blend<T: Scalar>(
-    rest: &mut [T; 3],
-    vote: Option<[T; 3]>,
-    rgyro: [T; 3],
-    k: &StepCoefs<T>,
-) {
-    let mixed = match vote {
-        Some([ax, ay, az]) => {
-            let [rx, ry, rz] = rgyro;
-            [
-                ax.mul_coef(k.w_acc).add_s(rx.mul_coef(k.w_gyr)),
-                ay.mul_coef(k.w_acc).add_s(ry.mul_coef(k.w_gyr)),
-                az.mul_coef(k.w_acc).add_s(rz.mul_coef(k.w_gyr)),
-            ]
-        }
-        None => rgyro,
-    };
-    if let Some((unit, _)) = T::normalize3(mixed).or_else(|| T::normalize3(rgyro)) {
-        *rest = unit;
     }
 }
 

@@ -14,7 +14,7 @@
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 
-use crate::estimator::{blend, turn, Mode, StepCoefs, Turn, UnitAcc};
+use crate::estimator::{turn, Mode, StepCoefs, Turn, UnitAcc};
 use crate::scalar::Scalar;
 
 /// The rotation mode: `Rest(n) = normalize(Rgyro + wa·(Racc − Rest(n−1)))` with
@@ -57,14 +57,17 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         vote: Option<[T; 3]>,
         k: &StepCoefs<T>,
     ) -> bool {
+        let r = *rest;
+        // The gyro reading was rejected: Rgyro = Rest(n−1), with its guard bits (as in the
+        // article's mode).
         let Some(w) = w else {
-            // The gyro reading was rejected: Rgyro = Rest(n−1).
-            let prev = *rest;
-            blend(rest, vote, prev, k);
-            self.unit.set(*rest);
+            let mut acc = self.unit.acc;
+            if let Some(a) = vote {
+                acc = UnitAcc::correct(acc, a, r, k.w_acc);
+            }
+            *rest = self.unit.settle(acc, r);
             return false;
         };
-        let r = *rest;
         // `rest` is the accumulator rounded. The whole turn, Rgyro, then the
         // accelerometer's correction toward the vote from Rgyro: `wg·Rgyro + wa·Racc`, the
         // article's weighted average; without a vote the estimate turns by the full

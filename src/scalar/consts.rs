@@ -371,27 +371,6 @@ impl<T: Scalar> Coef<T> {
         Self::raw(m as i64, shift as u32)
     }
 
-    /// `1 − self` (the gyro's weight from the accelerometer's), for `0 ≤ self ≤ 1`.
-    #[inline]
-    pub fn one_minus(self) -> Self {
-        match T::FORMAT {
-            Format::F32 => Self::raw((1.0 - self.f32()).to_bits() as i64, 0),
-            Format::F64 => Self::raw((1.0 - self.f64()).to_bits() as i64, 0),
-            Format::Fixed { bits, .. } if bits <= 16 => {
-                if self.shift > 30 {
-                    return Self::ONE; // self < 2^−16: 1 − self rounds to 1 in 15 bits
-                }
-                Self::normalized_i32((1i32 << self.shift) - self.mant as i32, self.shift as i32)
-            }
-            Format::Fixed { bits, .. } => {
-                if self.shift > 62 {
-                    return Self::ONE;
-                }
-                Self::normalized((1i64 << self.shift) - self.mant, self.shift as i32, bits)
-            }
-        }
-    }
-
     /// Twice the coefficient (exact).
     #[inline]
     pub fn double(self) -> Self {

@@ -138,14 +138,7 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         Value::new(a),
     ));
     if let (Some(c), Some(r)) = (c, r) {
-        out((
-            c.times(r),
-            c.min_one(),
-            c.one_minus(),
-            c.double(),
-            c.to_q16(),
-            c.to_f64(),
-        ));
+        out((c.times(r), c.min_one(), c.double(), c.to_q16(), c.to_f64()));
         out((c.mul_count(s.u32()), c.is_positive(), a.mul_coef(c)));
         out(T::acc_mul_coef(a.to_acc(), b, c));
         out(T::from_acc(T::acc_mul_coef(T::to_acc(a), b, r)));
