@@ -12,6 +12,11 @@
 //! (30 rad/s), garbage alternating with good samples, or a saturated burst; then clean still
 //! input (a random "up", gyro zero) until the estimate is within 1° of it.
 //!
+//! The recovery time is reported against the aim `3τ + 1 s` over every configuration, and
+//! over those with a bias stage that corrects the tilt at rest (both bias stages do by
+//! default): without one the estimator is a first-order filter, which needs 4.2 τ from 60°
+//! to 1°. `SOAK_DEBUG=1` prints each sequence that misses the aim.
+//!
 //! Checked on every output: `Rest` finite and of unit length within 4 LSB (fixed point) or
 //! 4·ε·4 (floats: `f32` 1.9e-6, `f64` 3.6e-15, relative); the flags consistent with the
 //! input (`accel_rejected` exactly when the sample is zero or not finite, `gyro_rejected`
@@ -121,6 +126,15 @@ fn tau_s(cfg: &Config, hz: f64) -> f64 {
     }
 }
 
+/// Whether the configuration has a bias stage that corrects the tilt at rest.
+fn rests(cfg: &Config) -> bool {
+    match cfg.gyro_bias {
+        Some(BiasConfig::AtRest(b)) => b.tilt_tau_at_rest_s.is_some(),
+        Some(BiasConfig::Tracking(b)) => b.tilt_tau_at_rest_s.is_some(),
+        None => false,
+    }
+}
+
 #[derive(Default)]
 struct Tally {
     steps: u64,
@@ -128,6 +142,10 @@ struct Tally {
     recover_max_over_bound: f64,
     recover_max_over_aim: f64,
     recover_worst_s: f64,
+    /// The same, over the configurations with a bias stage whose rest detector corrects
+    /// the tilt at rest.
+    rest_over_aim: f64,
+    rest_sequences: u64,
     not_recovered: u64,
 }
 
@@ -274,15 +292,20 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
         }
         match recovered {
             Some(s) => {
-                if s > 30.0 && std::env::var_os("SOAK_DEBUG").is_some() {
+                if s > 3.0 * tau + 1.0 && std::env::var_os("SOAK_DEBUG").is_some() {
                     eprintln!(
-                        "{name}: slow ({s:.1} s): {cfg:?} at {hz} Hz, class {class}, bias {:?}",
+                        "{name}: slow ({s:.2} s, aim {:.2} s): {cfg:?} at {hz} Hz, class {class}, bias {:?}",
+                        3.0 * tau + 1.0,
                         est.gyro_bias().map(|c| c.to_f64())
                     );
                 }
                 t.recover_worst_s = t.recover_worst_s.max(s);
                 t.recover_max_over_bound = t.recover_max_over_bound.max(s / bound_s);
                 t.recover_max_over_aim = t.recover_max_over_aim.max(s / (3.0 * tau + 1.0));
+                if rests(&cfg) {
+                    t.rest_sequences += 1;
+                    t.rest_over_aim = t.rest_over_aim.max(s / (3.0 * tau + 1.0));
+                }
             }
             None => {
                 t.not_recovered += 1;
@@ -321,20 +344,22 @@ fn main() -> ExitCode {
         I7F25, I6F26, I5F27, I4F28, I3F29, I8F8, I7F9, I6F10, I5F11, I4F12, I3F13
     );
     println!(
-        "| type | steps | sequences | worst recovery, s | worst / (3τ + 1 s) | worst / (1 s + 4.2τ + 4.2τ_lpf) | not recovered |"
+        "| type | steps | sequences | worst recovery, s | worst / (3τ + 1 s) | worst / (1 s + 4.2τ + 4.2τ_lpf) | sequences with the tilt at rest | their worst / (3τ + 1 s) | not recovered |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut bad = false;
     for (name, f) in types {
         match f(name, steps, seed) {
             Ok(t) => {
                 println!(
-                    "| {name} | {} | {} | {:.2} | {:.2} | {:.2} | {} |",
+                    "| {name} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {:.2} | {} |",
                     t.steps,
                     t.sequences,
                     t.recover_worst_s,
                     t.recover_max_over_aim,
                     t.recover_max_over_bound,
+                    t.rest_sequences,
+                    t.rest_over_aim,
                     t.not_recovered
                 );
                 bad |= t.not_recovered > 0;

@@ -16,7 +16,7 @@ use crate::article::{Article, AxisMap, Form};
 use crate::error::ConfigError;
 use crate::estimator::{Estimator, Mode, StepCoefs, Turn, Weight};
 use crate::rotation::Rotation;
-use crate::scalar::Scalar;
+use crate::scalar::{Coef, Scalar};
 use crate::stages::{
     AccelGate, AccelLowPass, AccelRejection, BiasEstimator, BiasTracker, BiasTracking, GyroBias,
     GyroStage, RangeCheck, Rejection, SensorRange, Trapezoid,
@@ -277,6 +277,12 @@ impl<T: Scalar> GyroStage<T> for AnyBias<T> {
         match self {
             AnyBias::Rest(b) => b.calibrated(),
             AnyBias::Tracking(b) => b.calibrated(),
+        }
+    }
+    fn rest_weight(&self) -> Option<Coef<T>> {
+        match self {
+            AnyBias::Rest(b) => b.rest_weight(),
+            AnyBias::Tracking(b) => b.rest_weight(),
         }
     }
 }

@@ -177,6 +177,13 @@ pub struct Output<T> {
     /// it had rejected the accelerometer for its recovery period, and now lets every sample in
     /// until they agree with the gyro again.
     pub accel_recovering: bool,
+    /// The bias stage's rest detector held and its tilt time constant at rest applied
+    /// ([`GyroBias::tilt_tau_at_rest_s`](crate::GyroBias::tilt_tau_at_rest_s),
+    /// [`BiasTracking::tilt_tau_at_rest_s`](crate::stages::BiasTracking::tilt_tau_at_rest_s)):
+    /// the estimate was not turned by the gyro (`Rgyro = Rest(n−1)`), the accelerometer's
+    /// weight was raised, its low-pass bypassed and the gates let the sample in. Always
+    /// `false` without a bias stage.
+    pub at_rest: bool,
 }
 
 /// The disagreement between the accelerometer's vote and `Rest` beyond which the recovery
@@ -360,6 +367,7 @@ where
             gyro_over_range: false,
             bias_calibrated: false,
             accel_recovering: false,
+            at_rest: false,
         };
         [out.accel_over_range, out.gyro_over_range] = self.gate.over_range(accel, gyro);
         self.retime(dt);
@@ -370,6 +378,13 @@ where
             gyro
         };
         out.bias_calibrated = self.bias.calibrated();
+        // At rest (the bias stage's detector), the step's accelerometer weight.
+        let rest_w = if gyro_ok {
+            self.bias.rest_weight()
+        } else {
+            None
+        };
+        out.at_rest = rest_w.is_some();
 
         if !self.initialized {
             if let Some((unit, _)) = acc {
@@ -398,6 +413,7 @@ where
                     rest: self.rest,
                     rates,
                     k: &self.k,
+                    at_rest: rest_w.is_some(),
                 });
                 out.accel_recovering = v.recovering;
                 v.rejected
@@ -406,18 +422,29 @@ where
         };
         out.accel_gated = gated;
         let usable = acc.is_some() && !gated;
+        // At rest the gyro reads its bias error and noise: the estimate is not turned
+        // (`Rgyro = Rest(n−1)`, with its guard bits).
+        let rates = if rest_w.is_some() { None } else { rates };
         let turn = match rates {
             Some(w) if self.mode.turns() || self.lowpass.turns() => Some(Turn::new(w, self.k.dt)),
             _ => None,
         };
-        let vote = self.lowpass.vote(
-            self.rest,
-            accel,
-            acc.map(|(u, _)| u),
-            usable,
-            turn.as_ref(),
-            &self.k,
-        );
+        let vote = match (rest_w, acc) {
+            // At rest the sample is gravity: the low-pass restarts from it (the weighted
+            // average at the rest weight still averages the noise).
+            (Some(_), Some((unit, _))) if usable => {
+                self.lowpass.reset(accel);
+                Some(unit)
+            }
+            _ => self.lowpass.vote(
+                self.rest,
+                accel,
+                acc.map(|(u, _)| u),
+                usable,
+                turn.as_ref(),
+                &self.k,
+            ),
+        };
         // The recovery clock runs while the accelerometer sample itself (not the filtered
         // vote, which may be stale) disagrees with Rest by more than 60° (cos 60° = 1/2).
         if let (Some((unit, _)), true) = (acc, usable) {
@@ -434,9 +461,13 @@ where
                 self.disagree_q16 = 0;
             }
         }
+        let k = match rest_w {
+            Some(w_acc) => StepCoefs { w_acc, ..self.k },
+            None => self.k,
+        };
         out.fallback = self
             .mode
-            .step(&mut self.rest, rates, turn.as_ref(), vote, &self.k);
+            .step(&mut self.rest, rates, turn.as_ref(), vote, &k);
         if let Some(v) = vote {
             self.bias.feedback(self.rest, v, &self.k);
         }

@@ -261,3 +261,169 @@ fn dead_band_at_rest_is_two_lsb() {
         }
     }
 }
+
+/// With a bias stage, whose rest detector corrects the tilt at rest, clean still input
+/// brings the estimate within 1° in at most 3 time constants of the weight plus 1 s, from
+/// each state hostile input reaches, in every mode and every type with at least 10
+/// fractional bits.
+#[test]
+fn tilt_at_rest_recovers_within_three_tau_plus_one_second() {
+    use inclino::stages::{BiasTracking, Rejection};
+    use inclino::{AxisMap, BiasConfig, Form, GyroBias};
+
+    /// The four states: an upside-down first sample; the article's horizon upside down;
+    /// hostile bit patterns alternating with good samples; a saturated burst.
+    fn drive<T: Scalar>(est: &mut inclino::DynEstimator<T>, state: usize, dt: TimeStep<T>) {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut bits = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            T::from_raw(s as i64)
+        };
+        match state {
+            0 => {
+                est.update(q([0.0, 0.0, -1.0]), [T::ZERO; 3], dt);
+            }
+            1 => {
+                est.update(q([0.0, 0.0, 1.0]), [T::ZERO; 3], dt);
+                est.set_state(q([0.6124, 0.6124, -0.5]), [T::ZERO; 3]);
+            }
+            2 => {
+                for i in 0..2_000 {
+                    if i % 2 == 0 {
+                        est.update([bits(), bits(), bits()], [bits(), bits(), bits()], dt);
+                    } else {
+                        est.update(q([0.0, 0.0, 1.0]), [T::ZERO; 3], dt);
+                    }
+                }
+            }
+            _ => {
+                let big = T::from_f64(1e300);
+                for _ in 0..2_000 {
+                    est.update([big, big.neg_s(), big], [big, big, big.neg_s()], dt);
+                }
+            }
+        }
+    }
+    fn run<T: Scalar>(name: &str) -> usize {
+        let modes = [
+            ModeConfig::Rotation,
+            ModeConfig::Article {
+                form: Form::SinTan,
+                rz_threshold: 0.01,
+                axis_map: AxisMap::RIGHT_HANDED,
+            },
+            ModeConfig::Article {
+                form: Form::CotSec,
+                rz_threshold: 0.01,
+                axis_map: AxisMap::RIGHT_HANDED,
+            },
+        ];
+        let biases: [BiasConfig; 2] = [GyroBias::DEFAULT.into(), BiasTracking::DEFAULT.into()];
+        let hz = 100u32;
+        let mut cases = 0;
+        for mode in modes {
+            for bias in biases {
+                for (weight, tau_s) in [
+                    (Weight::WGyro(10.0), 11.0 / hz as f64),
+                    (Weight::TimeConstant(1.0), 1.0),
+                    (Weight::WGyro(200.0), 201.0 / hz as f64),
+                ] {
+                    for (lpf, rejection) in [(None, None), (Some(1.5), Some(Rejection::DEFAULT))] {
+                        let cfg = Config {
+                            mode,
+                            weight,
+                            gyro_bias: Some(bias),
+                            accel_lpf_s: lpf,
+                            rejection,
+                            ..Config::ARTICLE
+                        };
+                        for state in 0..4 {
+                            let mut est = cfg.build::<T>().unwrap();
+                            let dt = TimeStep::<T>::from_hz(hz).unwrap();
+                            drive(&mut est, state, dt);
+                            let up = [0.48, -0.6, 0.64];
+                            let limit = ((3.0 * tau_s + 1.0) * hz as f64) as usize;
+                            let n = steps_to_recover(&mut est, up, dt, 100 * limit);
+                            assert!(
+                                n.is_some_and(|n| n <= limit),
+                                "{name} {cfg:?}, state {state}: {n:?} steps (limit {limit})"
+                            );
+                            cases += 1;
+                        }
+                    }
+                }
+            }
+        }
+        cases
+    }
+    let cases = run::<f32>("f32")
+        + run::<f64>("f64")
+        + run::<I16F16>("I16F16")
+        + run::<I6F10>("I6F10")
+        + run::<I5F11>("I5F11")
+        + run::<I4F12>("I4F12");
+    assert_eq!(cases, 6 * 3 * 2 * 3 * 2 * 4);
+}
+
+/// The rest detector's outcome is flagged, and only with a bias stage that corrects the
+/// tilt at rest.
+#[test]
+fn at_rest_is_flagged_only_with_the_tilt_at_rest() {
+    use inclino::{BiasConfig, GyroBias};
+    let dt = TimeStep::<f64>::from_hz(100).unwrap();
+    let with = Config {
+        gyro_bias: Some(GyroBias::DEFAULT.into()),
+        ..Config::ROTATION
+    };
+    let without = Config {
+        gyro_bias: Some(BiasConfig::AtRest(GyroBias {
+            tilt_tau_at_rest_s: None,
+            ..GyroBias::DEFAULT
+        })),
+        ..Config::ROTATION
+    };
+    let count = |cfg: Config| {
+        let mut est = cfg.build::<f64>().unwrap();
+        (0..200)
+            .filter(|_| est.update([0.0, 0.0, 1.0], [0.0; 3], dt).at_rest)
+            .count()
+    };
+    // Still for 2 s: rest after 0.5 s of it (the first step only initializes).
+    let n = count(with);
+    assert!((140..=150).contains(&n), "{n} steps at rest");
+    assert_eq!(count(without), 0);
+    assert_eq!(
+        count(Config {
+            gyro_bias: None,
+            ..Config::ROTATION
+        }),
+        0
+    );
+    // A time constant that is not > 0 is a configuration error in both bias stages.
+    for t in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let at_rest = Config {
+            gyro_bias: Some(BiasConfig::AtRest(GyroBias {
+                tilt_tau_at_rest_s: Some(t),
+                ..GyroBias::DEFAULT
+            })),
+            ..Config::ROTATION
+        };
+        assert_eq!(
+            at_rest.build::<f64>().err(),
+            Some(inclino::ConfigError::GyroBias)
+        );
+        let tracking = Config {
+            gyro_bias: Some(BiasConfig::Tracking(inclino::stages::BiasTracking {
+                tilt_tau_at_rest_s: Some(t),
+                ..inclino::stages::BiasTracking::DEFAULT
+            })),
+            ..Config::ROTATION
+        };
+        assert_eq!(
+            tracking.build::<f64>().err(),
+            Some(inclino::ConfigError::BiasTracking)
+        );
+    }
+}

@@ -405,6 +405,32 @@ impl<T: Scalar> Coef<T> {
         }
     }
 
+    /// The larger of two coefficients that are both ≥ 0.
+    #[inline]
+    pub fn max(self, o: Self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::raw(self.f32().max(o.f32()).to_bits() as i64, 0),
+            Format::F64 => Self::raw(self.f64().max(o.f64()).to_bits() as i64, 0),
+            Format::Fixed { .. } => {
+                // Both normalized to the full mantissa: a smaller shift is a larger value.
+                let self_larger = if o.mant <= 0 {
+                    true
+                } else if self.mant <= 0 {
+                    false
+                } else if self.shift != o.shift {
+                    self.shift < o.shift
+                } else {
+                    self.mant >= o.mant
+                };
+                if self_larger {
+                    self
+                } else {
+                    o
+                }
+            }
+        }
+    }
+
     /// Whether the coefficient is > 0.
     #[inline]
     pub fn is_positive(self) -> bool {

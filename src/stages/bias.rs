@@ -21,17 +21,25 @@ pub struct GyroBias {
     pub still_accel_g: f64,
     /// Rest detector: both conditions held for this long, s (online update only).
     pub still_time_s: f64,
+    /// Time constant of the tilt correction while the rest detector has held for
+    /// `still_time_s`, s (> 0; `None`: the estimator's weight at rest too). At rest the
+    /// accelerometer measures gravity alone: the estimator's accelerometer weight is raised to
+    /// `T/τ` (when larger), its low-pass is bypassed and the acceleration gates let the sample
+    /// in, so a state that hostile input or a long motion left far off comes back in a
+    /// fraction of a second once the device is still.
+    pub tilt_tau_at_rest_s: Option<f64>,
 }
 
 impl GyroBias {
     /// 1 s start-up, online with τ = 20 s after 0.5 s at rest, rest below
-    /// 0.05 rad/s (2.9 deg/s) and 0.05 g.
+    /// 0.05 rad/s (2.9 deg/s) and 0.05 g, the tilt at rest with τ = 0.05 s.
     pub const DEFAULT: GyroBias = GyroBias {
         startup_s: 1.0,
         online_tau_s: Some(20.0),
         still_rate_rad_s: 0.05,
         still_accel_g: 0.05,
         still_time_s: 0.5,
+        tilt_tau_at_rest_s: Some(TILT_TAU_AT_REST_S),
     };
 }
 
@@ -40,6 +48,11 @@ impl Default for GyroBias {
         Self::DEFAULT
     }
 }
+
+/// The default time constant of the tilt correction at rest, s: at most 1° of tilt from a
+/// bias error of 0.2 rad/s (`0.2 · 0.05 = 0.01 rad`), and the accelerometer's white noise
+/// averaged over about 0.1 s.
+pub(crate) const TILT_TAU_AT_REST_S: f64 = 0.05;
 
 /// Seconds as unsigned Q16.16 (time counters), saturating.
 pub(crate) const fn q16(seconds: f64) -> u32 {
@@ -69,6 +82,10 @@ pub struct BiasEstimator<T: Scalar> {
     online_rate: Option<Coef<T>>,
     startup_k: Coef<T>,
     online_k: Coef<T>,
+    /// The tilt correction at rest: `1/τ` per second, and the step's weight.
+    tilt_rate: Option<Coef<T>>,
+    tilt_w: Coef<T>,
+    at_rest: bool,
     bias: [T::Acc; 3],
     elapsed_q16: u32,
     still_q16: u32,
@@ -86,6 +103,14 @@ impl<T: Scalar> BiasEstimator<T> {
         let online_ok = match s.online_tau_s {
             None => true,
             Some(t) => t.is_finite() && t > 0.0,
+        };
+        let tilt_rate = match s.tilt_tau_at_rest_s {
+            None => None,
+            Some(t) if t.is_finite() && t > 0.0 => match Coef::from_f64(1.0 / t) {
+                Some(c) => Some(c),
+                None => return Err(ConfigError::NotRepresentable),
+            },
+            Some(_) => return Err(ConfigError::GyroBias),
         };
         let ok = s.startup_s.is_finite()
             && s.startup_s >= 0.0
@@ -128,6 +153,9 @@ impl<T: Scalar> BiasEstimator<T> {
                 online_rate,
                 startup_k: Coef::ZERO,
                 online_k: Coef::ZERO,
+                tilt_rate,
+                tilt_w: Coef::ZERO,
+                at_rest: false,
                 bias: [T::ACC_ZERO; 3],
                 elapsed_q16: 0,
                 still_q16: 0,
@@ -155,6 +183,9 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
             Some(r) => r.times(k.dt).min_one(),
             None => Coef::ZERO,
         };
+        if let Some(r) = self.tilt_rate {
+            self.tilt_w = r.times(k.dt).min_one().max(k.w_acc);
+        }
     }
 
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
@@ -173,6 +204,7 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
         } else {
             0
         };
+        self.at_rest = still && self.still_q16 >= self.still_needed_q16;
         let in_startup = self.elapsed_q16 < self.startup_q16;
         self.elapsed_q16 = self.elapsed_q16.saturating_add(k.dt_q16);
         let step = if in_startup {
@@ -210,6 +242,7 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
         self.bias = [T::ACC_ZERO; 3];
         self.elapsed_q16 = 0;
         self.still_q16 = 0;
+        self.at_rest = false;
         self.startup_done_q16 = 0;
         self.online_done_q16 = 0;
     }
@@ -217,5 +250,12 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     fn calibrated(&self) -> bool {
         self.startup_done_q16 >= self.startup_needed_q16
             || self.online_done_q16 >= self.online_needed_q16
+    }
+
+    fn rest_weight(&self) -> Option<Coef<T>> {
+        match self.tilt_rate {
+            Some(_) if self.at_rest => Some(self.tilt_w),
+            _ => None,
+        }
     }
 }

@@ -44,7 +44,7 @@ pub use tracking::{BiasTracker, BiasTracking};
 pub use trapezoid::Trapezoid;
 
 use crate::estimator::{StepCoefs, Turn};
-use crate::scalar::Scalar;
+use crate::scalar::{Coef, Scalar};
 
 /// A stage on the gyro reading before it is integrated: the bias estimate.
 pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
@@ -69,6 +69,15 @@ pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     #[inline(always)]
     fn calibrated(&self) -> bool {
         false
+    }
+    /// After [`GyroStage::correct`]: when the stage's rest detector holds and it has a tilt
+    /// time constant at rest, the accelerometer weight of this step (`T/τ_rest`, or the
+    /// estimator's own when larger); `None` otherwise, and always without a stage. At rest
+    /// the accelerometer measures gravity alone, so the estimator then trusts it more,
+    /// bypasses the accelerometer low-pass and lets the gates pass the sample.
+    #[inline(always)]
+    fn rest_weight(&self) -> Option<Coef<T>> {
+        None
     }
 }
 
@@ -95,6 +104,10 @@ pub struct Screen<'a, T: Scalar> {
     pub rates: Option<[T; 3]>,
     /// The coefficients of the step.
     pub k: &'a StepCoefs<T>,
+    /// The bias stage's rest detector holds ([`GyroStage::rest_weight`]): a gate that tests
+    /// for linear acceleration lets the sample in (a range check still rejects a clipped
+    /// one).
+    pub at_rest: bool,
 }
 
 /// A gate's decision for one step.
@@ -110,11 +123,12 @@ pub struct Verdict {
 pub trait Gate<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     /// `true` to leave out a sample of magnitude `accel_norm`, g.
     fn rejects(&self, accel_norm: T) -> bool;
-    /// The decision of one step (the default: [`Gate::rejects`] on `|Racc|`).
+    /// The decision of one step (the default: [`Gate::rejects`] on `|Racc|`, except at
+    /// rest).
     #[inline(always)]
     fn screen(&mut self, s: &Screen<'_, T>) -> Verdict {
         Verdict {
-            rejected: self.rejects(s.accel_norm),
+            rejected: !s.at_rest && self.rejects(s.accel_norm),
             recovering: false,
         }
     }
@@ -267,6 +281,12 @@ impl<T: Scalar, S: GyroStage<T>> GyroStage<T> for Option<S> {
         match self {
             Some(s) => s.calibrated(),
             None => false,
+        }
+    }
+    fn rest_weight(&self) -> Option<Coef<T>> {
+        match self {
+            Some(s) => s.rest_weight(),
+            None => None,
         }
     }
 }

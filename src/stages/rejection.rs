@@ -127,7 +127,9 @@ impl<T: Scalar> Gate<T> for AccelRejection<T> {
             None => s.rest,
         };
         // `<` is false for NaN (floats): a NaN vector cannot reach this gate.
-        let disagrees = dot(s.unit, predicted) < self.min_cos.get() || self.rejects(s.accel_norm);
+        // At rest the accelerometer measures gravity alone: it is let in.
+        let disagrees = !s.at_rest
+            && (dot(s.unit, predicted) < self.min_cos.get() || self.rejects(s.accel_norm));
         let dt = s.k.dt_q16;
         if disagrees {
             self.trigger_q16 = self.trigger_q16.saturating_add(dt).min(self.recovery_q16);

@@ -3,7 +3,7 @@
 //! with `Rest` (the integral term of a PI observer, as Mahony's filter; VQF estimates the
 //! bias in motion too).
 
-use super::bias::q16;
+use super::bias::{q16, TILT_TAU_AT_REST_S};
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{cross, sub3, within, StepCoefs};
@@ -42,13 +42,19 @@ pub struct BiasTracking {
     /// The largest bias estimate per axis, rad/s (> 0): a bound on what the correction in
     /// motion can reach.
     pub max_bias_rad_s: f64,
+    /// Time constant of the tilt correction at rest, s (> 0; `None`: the estimator's weight
+    /// at rest too): as [`GyroBias::tilt_tau_at_rest_s`](crate::GyroBias::tilt_tau_at_rest_s),
+    /// once the rest condition has held for half of `rest_time_s` (the bias waits for all of
+    /// it: a rest taken for one too early costs the tilt little, as the accelerometer is then
+    /// only followed faster while the condition holds, but the bias would keep the error).
+    pub tilt_tau_at_rest_s: Option<f64>,
 }
 
 impl BiasTracking {
     /// Rest: the gyro low-passed with 0.1 s within 0.04 rad/s (2.3 deg/s) of the bias and
     /// the accelerometer within 0.05 g of its low-pass, held 1 s; the bias follows at rest
     /// with τ = 1 s; in motion with 10 s until a rest calibration, 300 s after one; at most
-    /// 0.2 rad/s (11 deg/s).
+    /// 0.2 rad/s (11 deg/s); the tilt at rest with τ = 0.05 s.
     pub const DEFAULT: BiasTracking = BiasTracking {
         rest_rate_rad_s: 0.04,
         rest_filter_s: 0.1,
@@ -58,6 +64,7 @@ impl BiasTracking {
         motion_tau_s: Some(10.0),
         motion_tau_after_rest_s: Some(300.0),
         max_bias_rad_s: 0.2,
+        tilt_tau_at_rest_s: Some(TILT_TAU_AT_REST_S),
     };
 }
 
@@ -76,6 +83,9 @@ impl Default for BiasTracking {
 pub struct BiasTracker<T: Scalar> {
     rest_rate: Value<T>,
     rest_accel: Option<Value<T>>,
+    /// [`JUMP`] times the rest thresholds (saturated to `T`'s range).
+    rate_jump: Value<T>,
+    accel_jump: Value<T>,
     max_bias: Value<T>,
     rest_needed_q16: u32,
     rest_done_needed_q16: u32,
@@ -89,6 +99,9 @@ pub struct BiasTracker<T: Scalar> {
     rest_k: Coef<T>,
     motion_k: Coef<T>,
     rested_k: Coef<T>,
+    /// The tilt correction at rest: `1/τ` per second, and the step's weight.
+    tilt_rate: Option<Coef<T>>,
+    tilt_w: Coef<T>,
     /// The low-passed gyro, rad/s, with guard bits.
     lpf: [T::Acc; 3],
     /// The low-passed accelerometer, g, with guard bits.
@@ -98,7 +111,22 @@ pub struct BiasTracker<T: Scalar> {
     rest_done_q16: u32,
     motion_done_q16: u32,
     at_rest: bool,
+    /// The rest condition has held for half the rest time (the tilt correction at rest).
+    tilt_at_rest: bool,
     started: bool,
+}
+
+/// A reading that differs from its low-pass by more than this many times the rest threshold
+/// is motion, not noise: the low-pass restarts from it, so that rest after violent motion
+/// is seen as soon as it begins rather than after the low-pass has crept back.
+const JUMP: f64 = 16.0;
+
+/// `x` in `T`, or `T`'s largest value when it does not fit.
+const fn value_or_max<T: Scalar>(x: f64) -> Value<T> {
+    match Value::from_f64(x) {
+        Some(v) => v,
+        None => Value::saturating_int(i32::MAX),
+    }
 }
 
 const fn rate<T: Scalar>(tau_s: f64) -> Result<Coef<T>, ConfigError> {
@@ -131,6 +159,10 @@ impl<T: Scalar> BiasTracker<T> {
             && match s.rest_accel_g {
                 Some(g) => positive(g),
                 None => true,
+            }
+            && match s.tilt_tau_at_rest_s {
+                Some(t) => positive(t),
+                None => true,
             })
         {
             return Err(ConfigError::BiasTracking);
@@ -157,6 +189,13 @@ impl<T: Scalar> BiasTracker<T> {
             },
             None => None,
         };
+        let tilt_rate = match s.tilt_tau_at_rest_s {
+            Some(t) => match rate::<T>(t) {
+                Ok(c) => Some(c),
+                Err(e) => return Err(e),
+            },
+            None => None,
+        };
         let rest_accel = match s.rest_accel_g {
             Some(g) => match Value::from_f64(g) {
                 Some(v) => Some(v),
@@ -171,6 +210,13 @@ impl<T: Scalar> BiasTracker<T> {
             (Some(rest_rate), Some(max_bias)) => Ok(BiasTracker {
                 rest_rate,
                 rest_accel,
+                rate_jump: value_or_max(JUMP * s.rest_rate_rad_s),
+                accel_jump: value_or_max(
+                    JUMP * match s.rest_accel_g {
+                        Some(g) => g,
+                        None => 1.0,
+                    },
+                ),
                 max_bias,
                 rest_needed_q16: q16(s.rest_time_s),
                 rest_done_needed_q16: q16(3.0 * s.rest_tau_s),
@@ -183,6 +229,8 @@ impl<T: Scalar> BiasTracker<T> {
                 rest_k: Coef::ZERO,
                 motion_k: Coef::ZERO,
                 rested_k: Coef::ZERO,
+                tilt_rate,
+                tilt_w: Coef::ZERO,
                 lpf: [T::ACC_ZERO; 3],
                 acc_lpf: [T::ACC_ZERO; 3],
                 bias: [T::ACC_ZERO; 3],
@@ -190,6 +238,7 @@ impl<T: Scalar> BiasTracker<T> {
                 rest_done_q16: 0,
                 motion_done_q16: 0,
                 at_rest: false,
+                tilt_at_rest: false,
                 started: false,
             }),
             _ => Err(ConfigError::NotRepresentable),
@@ -232,6 +281,9 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             Some(r) => r.times(k.w_acc).min_one(),
             None => Coef::ZERO,
         };
+        if let Some(r) = self.tilt_rate {
+            self.tilt_w = r.times(k.dt).min_one().max(k.w_acc);
+        }
     }
 
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
@@ -255,6 +307,9 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
                     T::acc_mul_coef(l1, d1, self.filter_k),
                     T::acc_mul_coef(l2, d2, self.filter_k),
                 ];
+                if !within([d0, d1, d2], self.accel_jump) {
+                    self.acc_lpf = a.map(T::to_acc);
+                }
                 let lim = lim.get();
                 d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim
             }
@@ -263,11 +318,16 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         let [l0, l1, l2] = self.lpf;
         let [f0, f1, f2] = self.lpf.map(T::from_acc);
         let [g0, g1, g2] = gyro;
-        self.lpf = [
-            T::acc_mul_coef(l0, g0.sub_s(f0), self.filter_k),
-            T::acc_mul_coef(l1, g1.sub_s(f1), self.filter_k),
-            T::acc_mul_coef(l2, g2.sub_s(f2), self.filter_k),
-        ];
+        let (e0, e1, e2) = (g0.sub_s(f0), g1.sub_s(f1), g2.sub_s(f2));
+        self.lpf = if within([e0, e1, e2], self.rate_jump) {
+            [
+                T::acc_mul_coef(l0, e0, self.filter_k),
+                T::acc_mul_coef(l1, e1, self.filter_k),
+                T::acc_mul_coef(l2, e2, self.filter_k),
+            ]
+        } else {
+            gyro.map(T::to_acc)
+        };
         // A float low-pass fed a huge reading can overflow and stay NaN, or take minutes to
         // come back, which would keep the rest test false: beyond what a sensor reads
         // (4 g, 64 rad/s) it restarts from the reading instead.
@@ -302,6 +362,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             0
         };
         self.at_rest = still && self.still_q16 >= self.rest_needed_q16;
+        self.tilt_at_rest = still && self.still_q16 >= self.rest_needed_q16 / 2;
         if self.at_rest {
             let [b0, b1, b2] = self.bias;
             self.bias = [
@@ -342,6 +403,13 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             || self.motion_done_q16 >= self.motion_done_needed_q16
     }
 
+    fn rest_weight(&self) -> Option<Coef<T>> {
+        match self.tilt_rate {
+            Some(_) if self.tilt_at_rest => Some(self.tilt_w),
+            _ => None,
+        }
+    }
+
     fn bias(&self) -> [T; 3] {
         self.bias.map(T::from_acc)
     }
@@ -359,6 +427,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.rest_done_q16 = 0;
         self.motion_done_q16 = 0;
         self.at_rest = false;
+        self.tilt_at_rest = false;
         self.started = false;
     }
 }

@@ -191,6 +191,7 @@ fn entry_points<T: Scalar>(s: &mut Src) {
         still_rate_rad_s: s.f64(),
         still_accel_g: s.f64(),
         still_time_s: s.f64(),
+        tilt_tau_at_rest_s: s.opt(),
     };
     let map = AxisMap {
         rate_axz: GyroChannel {
@@ -232,6 +233,7 @@ fn entry_points<T: Scalar>(s: &mut Src) {
                 motion_tau_s: s.opt(),
                 motion_tau_after_rest_s: s.opt(),
                 max_bias_rad_s: s.f64(),
+                tilt_tau_at_rest_s: s.opt(),
             }))
         } else {
             None
