@@ -191,3 +191,29 @@ fn from_f64_rounds_and_saturates() {
     assert_eq!(I16F16::from_f64(1.0 / 131072.0 * 1.01).to_bits(), 1);
     assert_eq!(I16F16::from_f64(-1.0 / 131072.0 * 1.01).to_bits(), -1);
 }
+
+/// `Coef::max` picks the larger of two non-negative coefficients, whatever their
+/// exponents, in every format.
+#[test]
+fn coef_max_is_the_larger() {
+    fn check<T: Scalar>() {
+        let ks = [0.0, 1e-6, 0.0035, 0.07, 0.2, 0.5, 0.999, 1.0, 3.0];
+        for a in ks {
+            for b in ks {
+                let (ca, cb) = (
+                    Coef::<T>::from_f64(a).unwrap(),
+                    Coef::<T>::from_f64(b).unwrap(),
+                );
+                let want = if a >= b { ca } else { cb };
+                assert_eq!(ca.max(cb), want, "max({a}, {b})");
+                assert_eq!(ca.max(cb).to_f64(), want.to_f64());
+            }
+        }
+    }
+    check::<f32>();
+    check::<f64>();
+    check::<I16F16>();
+    check::<I4F28>();
+    check::<I6F10>();
+    check::<I4F12>();
+}
