@@ -262,7 +262,7 @@ fn exact_values_i16(atan2_i16: Atan2I16) {
 /// `cargo test --test qmath_atan2 --features internals atan2_i16_all_pairs -- --ignored
 /// --nocapture` (test profile: overflow checks on).
 #[test]
-#[ignore]
+#[ignore = "2^32 pairs, about 4 minutes on 2 cores: run with --features internals -- --ignored"]
 fn atan2_i16_all_pairs() {
     let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
     for v in VARIANTS_I16 {
@@ -274,7 +274,7 @@ fn atan2_i16_all_pairs() {
 /// About 4 minutes on 2 cores: `cargo test --test qmath_atan2 --features internals
 /// atan2_i6f10_all_pairs -- --ignored --nocapture`.
 #[test]
-#[ignore]
+#[ignore = "2^32 pairs, about 4 minutes on 2 cores: run with --features internals -- --ignored"]
 fn atan2_i6f10_all_pairs() {
     let xs: Vec<i16> = (i16::MIN..=i16::MAX).collect();
     for v in VARIANTS_I16 {
