@@ -461,13 +461,17 @@ where
                 self.disagree_q16 = 0;
             }
         }
+        let at_rest_k;
         let k = match rest_w {
-            Some(w_acc) => StepCoefs { w_acc, ..self.k },
-            None => self.k,
+            Some(w_acc) => {
+                at_rest_k = StepCoefs { w_acc, ..self.k };
+                &at_rest_k
+            }
+            None => &self.k,
         };
         out.fallback = self
             .mode
-            .step(&mut self.rest, rates, turn.as_ref(), vote, &k);
+            .step(&mut self.rest, rates, turn.as_ref(), vote, k);
         if let Some(v) = vote {
             self.bias.feedback(self.rest, v, &self.k);
         }
@@ -641,19 +645,23 @@ impl<T: Scalar> UnitAcc<T> {
     #[inline]
     pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
         let mut now = acc.map(T::from_acc);
-        let len_err = dot(now, now).sub_s(T::ONE);
-        match self.newton_limit {
-            Some(limit) if len_err.abs_s() <= T::ONE.half() => {
+        // Components within ±1.22 keep the exact length error inside the accumulator.
+        if let Some(limit) = self
+            .newton_limit
+            .filter(|_| within(now, const { newton_range::<T>() }))
+        {
+            // The length error and the step are formed in the accumulator's precision:
+            // rounded to the format, their quantization would push the vector sideways by
+            // more than a small correction moves it, and hold it in a dead band.
+            let mut e = T::len_err(now);
+            let half = T::ONE.half();
+            if e <= T::to_acc(half) && e >= T::to_acc(half.neg_s()) {
                 // Steps until the error is within the limit (at most four from 1/2), then
-                // the one that brings it below an LSB. The length error and the step are
-                // formed in the accumulator's precision: rounded to the format, their
-                // quantization would push the vector sideways by more than a small
-                // correction moves it, and hold it in a dead band.
-                let mut coarse = len_err;
+                // the one that brings it below an LSB.
+                let (hi, lo) = (T::to_acc(limit.get()), T::to_acc(limit.get().neg_s()));
                 let mut extra = 0;
                 loop {
-                    let last = coarse.abs_s() <= limit.get() || extra >= MAX_EXTRA_NEWTON_STEPS;
-                    let e = T::len_err(now);
+                    let last = (e <= hi && e >= lo) || extra >= MAX_EXTRA_NEWTON_STEPS;
                     let [c0, c1, c2] = acc;
                     let [n0, n1, n2] = now;
                     acc = [
@@ -666,22 +674,32 @@ impl<T: Scalar> UnitAcc<T> {
                         break;
                     }
                     extra += 1;
-                    coarse = dot(now, now).sub_s(T::ONE);
+                    e = T::len_err(now);
                 }
                 self.acc = acc;
-                now
+                return now;
             }
-            _ => match T::normalize3(now) {
-                Some((unit, _)) => {
-                    self.set(unit);
-                    unit
-                }
-                None => {
-                    self.set(prev);
-                    prev
-                }
-            },
         }
+        match T::normalize3(now) {
+            Some((unit, _)) => {
+                self.set(unit);
+                unit
+            }
+            None => {
+                self.set(prev);
+                prev
+            }
+        }
+    }
+}
+
+/// The components a vector may have for a Newton step on its length (`| |R|² − 1 | ≤ 1/2`
+/// needs less): its exact length error then fits the accumulator of every format.
+const NEWTON_RANGE_NUM: i32 = 122;
+const fn newton_range<T: Scalar>() -> Value<T> {
+    match Value::from_f64(NEWTON_RANGE_NUM as f64 / 100.0) {
+        Some(v) => v,
+        None => Value::saturating_int(1),
     }
 }
 
@@ -705,17 +723,16 @@ pub(crate) fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
 pub(crate) fn cross<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
     [
-        a1.mul_s(b2).sub_s(a2.mul_s(b1)),
-        a2.mul_s(b0).sub_s(a0.mul_s(b2)),
-        a0.mul_s(b1).sub_s(a1.mul_s(b0)),
+        T::mul_sub(a1, b2, a2, b1),
+        T::mul_sub(a2, b0, a0, b2),
+        T::mul_sub(a0, b1, a1, b0),
     ]
 }
 
 /// `a · b`.
 #[inline]
 pub(crate) fn dot<T: Scalar>(a: [T; 3], b: [T; 3]) -> T {
-    let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
-    a0.mul_s(b0).add_s(a1.mul_s(b1)).add_s(a2.mul_s(b2))
+    T::dot3(a, b)
 }
 
 /// Turns an accumulated vector `v` (whose rounded value is `now`) fixed in the earth frame

@@ -33,6 +33,16 @@ __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 typedef struct { uint32_t addr; uint8_t cost; uint8_t cond; } Insn; /* cond: B<cc> */
 static uint64_t start_pc, end_pc, n_calls = 1;
 static uint64_t insns, cycles, s_insns, s_cycles, pend_fall; static int region;
+/* profile=FILE: executions and cycles per instruction address inside the regions, written
+ * at exit as "0xADDR count cycles" (a taken branch's extra cycles go to the branch). */
+#define PROF_SIZE (1u << 20)
+static const char *prof_path; static int in_region; static uint32_t pend_addr;
+static uint64_t *prof_count, *prof_cycles;
+static void prof_add(uint32_t addr, uint64_t c, int count)
+{
+    if (!prof_count || !in_region || addr / 2 >= PROF_SIZE) return;
+    prof_count[addr / 2] += count; prof_cycles[addr / 2] += c;
+}
 
 static uint8_t m0_cost(uint16_t hw, size_t size, uint8_t *cond)
 {
@@ -62,11 +72,16 @@ static uint8_t m0_cost(uint16_t hw, size_t size, uint8_t *cond)
 static void exec(unsigned int vcpu, void *ud)
 {
     const Insn *in = ud; (void)vcpu;
-    if (pend_fall) { cycles += (in->addr == pend_fall) ? 1 : 3; pend_fall = 0; } /* B<cc> taken? */
+    if (pend_fall) { /* B<cc> taken? */
+        uint64_t c = (in->addr == pend_fall) ? 1 : 3;
+        cycles += c; prof_add(pend_addr, c, 0); pend_fall = 0;
+    }
     insns++;
-    if (in->cond) pend_fall = in->addr + 2; else cycles += in->cost;
-    if (in->addr == start_pc) { s_insns = insns; s_cycles = cycles; }
+    if (in->cond) { pend_fall = in->addr + 2; pend_addr = in->addr; prof_add(in->addr, 0, 1); }
+    else { cycles += in->cost; prof_add(in->addr, in->cost, 1); }
+    if (in->addr == start_pc) { s_insns = insns; s_cycles = cycles; in_region = 1; }
     else if (in->addr == end_pc) {
+        in_region = 0;
         char buf[200];
         uint64_t di = insns - s_insns, dc = cycles - s_cycles;
         snprintf(buf, sizeof buf, "region %d insns=%llu cycles=%llu\n",
@@ -98,6 +113,15 @@ static void at_exit(qemu_plugin_id_t id, void *p)
     snprintf(buf, sizeof buf, "total: %llu insns, %llu est. M0 cycles\n",
              (unsigned long long)insns, (unsigned long long)cycles);
     qemu_plugin_outs(buf);
+    if (prof_count) {
+        FILE *f = fopen(prof_path, "w");
+        if (!f) return;
+        for (uint32_t i = 0; i < PROF_SIZE; i++)
+            if (prof_count[i] || prof_cycles[i])
+                fprintf(f, "0x%x %llu %llu\n", i * 2, (unsigned long long)prof_count[i],
+                        (unsigned long long)prof_cycles[i]);
+        fclose(f);
+    }
 }
 
 __attribute__((visibility("default")))
@@ -108,6 +132,11 @@ int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, 
         if (!strncmp(argv[i], "start=", 6)) start_pc = strtoull(argv[i] + 6, 0, 0) & ~1ull;
         else if (!strncmp(argv[i], "end=", 4)) end_pc = strtoull(argv[i] + 4, 0, 0) & ~1ull;
         else if (!strncmp(argv[i], "n=", 2)) n_calls = strtoull(argv[i] + 2, 0, 0);
+        else if (!strncmp(argv[i], "profile=", 8)) prof_path = argv[i] + 8;
+    }
+    if (prof_path) {
+        prof_count = calloc(PROF_SIZE, sizeof *prof_count);
+        prof_cycles = calloc(PROF_SIZE, sizeof *prof_cycles);
     }
     qemu_plugin_register_vcpu_tb_trans_cb(id, tb_trans);
     qemu_plugin_register_atexit_cb(id, at_exit, NULL);

@@ -8,7 +8,9 @@
  * Cycles are simavr's cycle counter (true ATmega328P cycles); the OUT of the start marker
  * is inside the region, the empty-step baseline region removes it.
  * build: gcc -O2 -o cycles cycles.c -lsimavr        (Debian: libsimavr-dev)
- * usage: cycles fw.elf [mcu=atmega328p] [max_cycles]                                   */
+ * usage: cycles fw.elf [mcu=atmega328p] [max_cycles] [profile-file]
+ * With a profile file: the cycles spent at each instruction address inside the regions,
+ * written at the end as "0xADDR count cycles" (byte addresses, as avr-objdump prints).   */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,11 +58,24 @@ int main(int argc, char **argv)
     avr_load_firmware(avr, &f);
     avr_register_io_write(avr, 0x3E /* GPIOR0 */, on_gpior0, NULL);
     avr_register_io_write(avr, 0x4A /* GPIOR1 */, on_gpior1, NULL);
+    const char *prof_path = argc > 4 ? argv[4] : NULL;
+    uint64_t *prof_count = NULL, *prof_cycles = NULL;
+    if (prof_path) {
+        prof_count = calloc(65536, sizeof *prof_count);
+        prof_cycles = calloc(65536, sizeof *prof_cycles);
+    }
     int st = cpu_Running;
     /* The C runtime copies .data and clears .bss from RAMSTART = ioend + 1. */
     unsigned static_end = avr->ioend + 1 + f.datasize + f.bsssize;
     while (!done && st != cpu_Done && st != cpu_Crashed && avr->cycle < max_cycles) {
+        uint32_t pc = avr->pc;
+        avr_cycle_count_t c0 = avr->cycle;
+        int was_in = in_region;
         st = avr_run(avr);
+        if (prof_count && was_in && pc / 2 < 65536) {
+            prof_count[pc / 2]++;
+            prof_cycles[pc / 2] += avr->cycle - c0;
+        }
         uint16_t s = sp(avr);
         if (s < sp_min) sp_min = s;
         if (s < sp_min_region) sp_min_region = s;
@@ -70,6 +85,16 @@ int main(int argc, char **argv)
     if (!done) printf("stopped at pc 0x%x (state %d), cycle %llu\n", avr->pc, st, (unsigned long long)avr->cycle);
     printf("stack peak=%u static=%u free=%d\n", (unsigned)(avr->ramend - sp_min),
            static_end - (avr->ioend + 1), (int)sp_min - (int)static_end);
+    if (prof_count) {
+        FILE *pf = fopen(prof_path, "w");
+        if (pf) {
+            for (unsigned i = 0; i < 65536; i++)
+                if (prof_count[i])
+                    fprintf(pf, "0x%x %llu %llu\n", i * 2, (unsigned long long)prof_count[i],
+                            (unsigned long long)prof_cycles[i]);
+            fclose(pf);
+        }
+    }
     if (sp_min < static_end) { printf("STACK OVERFLOW\n"); fflush(stdout); return 4; }
     fflush(stdout);
     if (!done) return 1;

@@ -185,7 +185,7 @@ fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
     } else if lo == hi {
         FRAC_PI_4_Q32
     } else {
-        let s = hi.leading_zeros().saturating_sub(1);
+        let s = crate::qmath::shift::clz_u32(hi).saturating_sub(1);
         octant_q32(vectoring_u32(
             hi << s,
             lo << s,
@@ -281,7 +281,7 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
     } else if lo == hi {
         FRAC_PI_4_Q29
     } else {
-        let s = hi.leading_zeros().saturating_sub(1);
+        let s = crate::qmath::shift::clz_u16(hi).saturating_sub(1);
         let k = vectoring_full_iters(frac);
         let z = if WIDE {
             // hi << s in [2^14, 2^15], so << 16 gives the [2^30, 2^31] of `vectoring_u32`.

@@ -67,7 +67,7 @@ fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
         return i32::MAX;
     }
     let xu = x as u32;
-    let lz = xu.leading_zeros(); // >= 1
+    let lz = crate::qmath::shift::clz_u32(xu); // >= 1
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 }; // s = frac (mod 2)
     let m = xu << s; // [2^30, 2^32), m = M 2^-30 in [1, 4)
     let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
@@ -112,7 +112,7 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
         return i16::MAX;
     }
     let xu = x as u16;
-    let lz = xu.leading_zeros(); // >= 1
+    let lz = crate::qmath::shift::clz_u16(xu); // >= 1
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 };
     let m = ((xu << s) as u32) & 0xFFFF; // [2^14, 2^16), m = M 2^-14 in [1, 4)
     let y = rsqrt_newton16(m, rsqrt_seed(m));

@@ -17,7 +17,7 @@ fn sqrt_shifted(x: u32, frac: u32) -> u32 {
         (x << 1, (frac - 1) / 2) // x < 2^31
     };
     // Skip the leading zero pairs of xx.
-    let lzp = xx.leading_zeros() / 2;
+    let lzp = crate::qmath::shift::clz_u32(xx) / 2;
     xx <<= 2 * lzp; // lzp <= 15 (xx > 0)
     let total = 16 + zp - lzp; // pairs to process, <= 30
     let narrow = if total > 28 { 28 } else { total };

@@ -10,7 +10,7 @@ use fixed::{FixedI16, FixedI32};
 /// `$bits` is the backing integer, `$wide` the integer twice as wide (products and the
 /// accumulator, which holds `BITS` guard bits).
 macro_rules! fixed_scalar {
-    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $shr:path,
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $shr:path, $clz:path,
      $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
@@ -51,15 +51,15 @@ macro_rules! fixed_scalar {
             fn is_finite(self) -> bool {
                 true
             }
-            #[inline]
+            #[inline(always)]
             fn add_s(self, rhs: Self) -> Self {
                 self.saturating_add(rhs)
             }
-            #[inline]
+            #[inline(always)]
             fn sub_s(self, rhs: Self) -> Self {
                 self.saturating_sub(rhs)
             }
-            #[inline]
+            #[inline(always)]
             fn mul_s(self, rhs: Self) -> Self {
                 // The exact product (|p| <= 2^(2·BITS−2)) on the widening kernel: adding
                 // half an LSB cannot overflow the wide type.
@@ -78,6 +78,22 @@ macro_rules! fixed_scalar {
             #[inline]
             fn half(self) -> Self {
                 Self::from_bits(self.to_bits() >> 1)
+            }
+            #[inline]
+            fn mul_sub(a: Self, b: Self, c: Self, d: Self) -> Self {
+                // |a·b|, |c·d| ≤ 2^(2·BITS−2): the difference and half an LSB fit the wide
+                // type.
+                let p = $mul(a.to_bits(), b.to_bits()) - $mul(c.to_bits(), d.to_bits());
+                let r = (p + (1 << (F::U32 - 1))) >> F::U32;
+                Self::from_bits(sat::<$bits, $wide>(r))
+            }
+            #[inline]
+            fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
+                // Each product floored to two bits below its LSB (< 2^(2·BITS−4)): the sum
+                // of three and half an LSB fit the wide type.
+                let q = |x: Self, y: Self| $mul(x.to_bits(), y.to_bits()) >> (F::U32 - 2);
+                let p = q(a[0], b[0]) + q(a[1], b[1]) + q(a[2], b[2]);
+                Self::from_bits(sat::<$bits, $wide>((p + 2) >> 2))
             }
             #[inline]
             fn atan2(y: Self, x: Self) -> Self {
@@ -100,7 +116,7 @@ macro_rules! fixed_scalar {
                 }
                 // Shift so the largest component lies in [0.5, 1): exact when
                 // shifting left; a right shift drops bits far below the largest one.
-                let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
+                let shift = scale_shift($clz(m) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
                 let s = b.map(|x| shl_signed::<$wide>(x as $wide, shift) as $bits);
                 // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
@@ -121,7 +137,7 @@ macro_rules! fixed_scalar {
                 if m == 0 {
                     return None;
                 }
-                let shift = scale_shift(m.leading_zeros() as i32, <$bits>::BITS, F::U32);
+                let shift = scale_shift($clz(m) as i32, <$bits>::BITS, F::U32);
                 // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
                 let (a, b) = (
                     shl_signed::<$wide>(a as $wide, shift) as $bits,
@@ -193,7 +209,7 @@ macro_rules! fixed_scalar {
                 // overflow from e's high and low halves (|e| ≤ 2^(F+BITS−1)).
                 a.saturating_sub(wide_mul_shift(e, x.to_bits(), F::U32 + 1))
             }
-            #[inline]
+            #[inline(always)]
             fn from_acc(a: Self::Acc) -> Self {
                 // `(a + 2^(BITS−1)) >> BITS` saturated, as the high half plus the rounding
                 // bit in the narrow type (the same bits: the sum saturates exactly when the
@@ -234,7 +250,7 @@ where
 }
 
 /// Saturates a wide integer into the narrow backing type.
-#[inline]
+#[inline(always)]
 fn sat<N, W>(x: W) -> N
 where
     N: TryFrom<W> + Bounded,
@@ -306,6 +322,7 @@ fixed_scalar!(
     i64,
     crate::qmath::mul::mul_i32_i32_i64,
     crate::qmath::shift::shr_i64,
+    crate::qmath::shift::clz_u32,
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
@@ -320,6 +337,7 @@ fixed_scalar!(
     i32,
     crate::qmath::mul::mul_i16_i16_i32,
     crate::qmath::shift::shr_i32,
+    crate::qmath::shift::clz_u16,
     crate::qmath::atan2_i16,
     crate::qmath::sin_cos_i16,
     crate::qmath::sqrt_i16,

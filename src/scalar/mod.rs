@@ -66,7 +66,7 @@ pub trait Scalar:
     /// An accumulator: the value with guard bits (16 more fractional bits for
     /// 16-bit formats, 32 more for 32-bit formats; the type itself for floats),
     /// for state that moves by less than an LSB per step.
-    type Acc: Copy + core::fmt::Debug + PartialEq + Send + Sync;
+    type Acc: Copy + core::fmt::Debug + PartialEq + PartialOrd + Send + Sync;
     /// 0 as an accumulator.
     const ACC_ZERO: Self::Acc;
     /// 1 as an accumulator.
@@ -96,6 +96,19 @@ pub trait Scalar:
     fn abs_s(self) -> Self;
     /// Half of the value (rounded toward −∞ for fixed point); cannot overflow.
     fn half(self) -> Self;
+    /// `a·b − c·d`, what a cross product is made of: for fixed point formed exactly in the
+    /// wide type and rounded once (to nearest, saturating).
+    #[inline]
+    fn mul_sub(a: Self, b: Self, c: Self, d: Self) -> Self {
+        a.mul_s(b).sub_s(c.mul_s(d))
+    }
+    /// `a · b`: for fixed point the three products summed in the wide type (each to two
+    /// bits below the product's LSB) and rounded once (to nearest, saturating).
+    #[inline]
+    fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
+        let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
+        a0.mul_s(b0).add_s(a1.mul_s(b1)).add_s(a2.mul_s(b2))
+    }
 
     /// `atan2(y, x)` in radians, in `[-π, π]`; `atan2(0, 0) = 0`. Total: any input.
     fn atan2(y: Self, x: Self) -> Self;
@@ -119,7 +132,7 @@ pub trait Scalar:
     /// The accumulator rounded to nearest, saturating.
     fn from_acc(a: Self::Acc) -> Self;
     /// `|v|² − 1` in the accumulator's precision (exact for fixed point), for a vector
-    /// whose length is within `√(3/2)` of 1.
+    /// whose components are within ±1.22.
     fn len_err(v: [Self; 3]) -> Self::Acc;
     /// One Newton step of a component toward unit length: `a − x·e/2`, with `x` the rounded
     /// component and `e` from [`Scalar::len_err`], in the accumulator's precision.

@@ -1,0 +1,78 @@
+#!/bin/sh
+# Where the cycles of one harness image go: runs the image (built as run-cost.sh builds it,
+# plus debug info, which does not change the code) with a per-instruction profile, and
+# prints the cycles spent per source line and per function (the innermost inlined frame,
+# and the library function it was inlined into), over the timed region.
+#
+# usage: mcu/profile.sh m0|avr IMAGE [TOP]     e.g. mcu/profile.sh avr est-i6f10-rotation
+#        (after mcu/run-cost.sh has installed the tools; needs python3)
+# Writes target/cost/profile/<chip>-<image>.{elf,prof,txt}.
+set -eu
+CHIP=$1 IMG=$2 TOP=${3:-25}
+MCU=$(cd "$(dirname "$0")" && pwd)
+ROOT=$(dirname "$MCU")
+OUT=$ROOT/target/cost/profile
+mkdir -p "$OUT"
+REPORT=$MCU/target/host/release/cost-report
+feats=""
+case $IMG in est-* | tick-* | prims-*) feats=inclino ;; madgwick | mahony) feats=ahrs ;; esac
+gcc -O2 -Wall -shared -fPIC -o "$OUT/libm0cycles.so" "$MCU/qemu-m0-plugin/m0cycles.c"
+gcc -O2 -Wall -o "$OUT/cycles" "$MCU/simavr-harness/cycles.c" -lsimavr
+elf=$OUT/$CHIP-$IMG.elf prof=$OUT/$CHIP-$IMG.prof
+case $CHIP in
+m0)
+    (cd "$MCU/m0-fw" && BENCH_IMAGE=$IMG CARGO_TARGET_DIR=$MCU/target/profile-m0 \
+        CARGO_PROFILE_RELEASE_DEBUG=2 cargo build -q --release --features "$feats")
+    cp "$MCU/target/profile-m0/thumbv6m-none-eabi/release/m0-fw" "$elf"
+    s=0x$(nm "$elf" | awk '$3=="bench_start"{print $1}')
+    e=0x$(nm "$elf" | awk '$3=="bench_end"{print $1}')
+    timeout 600 qemu-system-arm -M microbit -nographic -monitor none -serial none \
+        -semihosting-config enable=on,target=native \
+        -plugin "$OUT/libm0cycles.so,start=$s,end=$e,profile=$prof" -d plugin -D "$OUT/$CHIP-$IMG.plugin" \
+        -kernel "$elf" >/dev/null
+    a2l="llvm-addr2line"
+    ;;
+avr)
+    AVR_OPT=${AVR_OPT:-$(sed -n '/^\[profile.avr\]/,/^\[/s/^opt-level = "\(.*\)"/\1/p' "$MCU/Cargo.toml")}
+    (cd "$MCU/avr-fw" && BENCH_IMAGE=$IMG CARGO_TARGET_DIR=$MCU/target/profile-avr \
+        RUSTFLAGS="-C target-cpu=atmega328p" RUSTC_BOOTSTRAP=1 CARGO_PROFILE_AVR_DEBUG=2 \
+        CARGO_PROFILE_AVR_OPT_LEVEL=$AVR_OPT cargo build -q --profile avr --features "$feats")
+    cp "$(ls "$MCU"/target/profile-avr/*/avr/avr-fw.elf 2>/dev/null || ls "$MCU"/target/profile-avr/*/avr/avr-fw)" "$elf"
+    "$OUT/cycles" "$elf" atmega328p 4000000000 "$prof" >/dev/null
+    a2l="avr-addr2line"
+    ;;
+*) echo "chip: m0 or avr" >&2; exit 2 ;;
+esac
+python3 - "$elf" "$prof" "$a2l" "$TOP" <<'PY' | tee "$OUT/$CHIP-$IMG.txt"
+import subprocess, sys, collections, os
+elf, prof, a2l, top = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+rows = [l.split() for l in open(prof)]
+addrs = [r[0] for r in rows]
+out = subprocess.run([a2l, "-e", elf, "-f", "-i", "-C"], input="\n".join(addrs) + "\n",
+                     capture_output=True, text=True).stdout.split("\n")
+# addr2line -i prints (function, file:line) pairs per frame, innermost first; frames of
+# consecutive addresses are told apart by re-running per address (robust, a few thousand).
+by_line, by_fn, by_outer = collections.Counter(), collections.Counter(), collections.Counter()
+total = 0
+for (a, n, c) in rows:
+    c = int(c); total += c
+    fr = subprocess.run([a2l, "-e", elf, "-f", "-i", "-C", a], capture_output=True,
+                        text=True).stdout.strip().split("\n")
+    frames = [(fr[i], fr[i + 1]) for i in range(0, len(fr) - 1, 2)]
+    if not frames:
+        continue
+    fn, loc = frames[0]
+    loc = loc.split(" ")[0]
+    loc = "/".join(loc.split("/")[-2:])
+    by_line[f"{loc}  ({fn[:70]})"] += c
+    by_fn[fn[:110]] += c
+    lib = next((f for f, l in frames if "/src/" in l and "inclino" in f), frames[-1][0])
+    by_outer[lib[:110]] += c
+print(f"total cycles in the timed regions: {total}")
+for title, cnt in (("per source line (innermost frame)", by_line),
+                   ("per function (innermost frame)", by_fn),
+                   ("per inclino function (outermost library frame)", by_outer)):
+    print(f"\n## {title}")
+    for k, v in cnt.most_common(top):
+        print(f"{v:>10} {100 * v / max(total, 1):5.1f}%  {k}")
+PY
