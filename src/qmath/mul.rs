@@ -205,14 +205,11 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
 /// [`mul_i32_i32_i64_portable`] on the 16×16 kernels of this module.
 #[inline(always)]
 pub fn mul_i32_i32_i64(a: i32, b: i32) -> i64 {
-    // AVR: the composition of the asm kernels gave other bits than the host in the I16F16
-    // step on the simulated chip (not yet traced to a kernel), so AVR keeps the 64-bit
-    // multiply until the AVR harness checks `mul_i32_i32_i64_parts` there bit for bit.
-    #[cfg(any(target_pointer_width = "64", target_arch = "avr"))]
+    #[cfg(target_pointer_width = "64")]
     {
         a as i64 * b as i64
     }
-    #[cfg(not(any(target_pointer_width = "64", target_arch = "avr")))]
+    #[cfg(not(target_pointer_width = "64"))]
     {
         mul_i32_i32_i64_parts(a, b)
     }
@@ -230,11 +227,15 @@ pub fn mul_i32_i32_i64_portable(a: i32, b: i32) -> i64 {
 }
 
 /// [`mul_i32_i32_i64_portable`] on this module's dispatching kernels (the asm on AVR).
-#[inline(always)]
-#[cfg_attr(
-    any(target_pointer_width = "64", target_arch = "avr"),
-    allow(dead_code)
-)]
+///
+/// On AVR it is a function of its own: inlined into the I16F16 step (the products'
+/// 64-bit sum then rounded and shifted), the simulated chip gave other bits than the host,
+/// while the kernels and this composition called on their own give the host's bits (the
+/// cost harness checksums each of them, `prims-*` images). A call costs a few dozen
+/// cycles; the 64-bit multiply it replaces about 600.
+#[cfg_attr(not(target_arch = "avr"), inline(always))]
+#[cfg_attr(target_pointer_width = "64", allow(dead_code))]
+#[cfg_attr(target_arch = "avr", inline(never))]
 fn mul_i32_i32_i64_parts(a: i32, b: i32) -> i64 {
     let (ah, al) = ((a >> 16) as i16, a as u16);
     let (bh, bl) = ((b >> 16) as i16, b as u16);

@@ -179,6 +179,81 @@ mod scalar {
     }
 }
 
+// --- the library's widening multiplies (the AVR asm kernels and their portable twins) ----
+/// Each runs its kernel on 16 operand pairs derived from the row's bits (an LCG step per
+/// pair, so the operands cover every bit pattern, not only unit-range values) and folds the
+/// products into the two outputs' bits: the harness compares the checksum with the host's,
+/// where the portable twin runs.
+#[cfg(feature = "inclino")]
+mod kern {
+    use inclino::qmath::mul;
+    use inclino::Scalar;
+    const PAIRS: u32 = 16;
+    #[inline(always)]
+    fn operands<T: Scalar>(r: [T; 5], k: u32) -> (u32, u32) {
+        let a = (r[0].to_raw() as u32) ^ (r[2].to_raw() as u32).rotate_left(16);
+        let b = (r[1].to_raw() as u32) ^ (r[3].to_raw() as u32).rotate_left(16);
+        let s = k.wrapping_mul(0x9E37_79B9);
+        (
+            a.wrapping_mul(1_664_525).wrapping_add(s),
+            b.wrapping_mul(22_695_477).wrapping_add(s ^ 0x5bd1_e995),
+        )
+    }
+    #[inline(always)]
+    fn out<T: Scalar>(h: u32) -> [T; 2] {
+        [
+            T::from_raw((h >> 16) as i64),
+            T::from_raw((h & 0xffff) as i64),
+        ]
+    }
+    #[inline(never)]
+    pub fn u16_u16_u32<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            h = h.rotate_left(5) ^ mul::mul_u16_u16_u32(a as u16, b as u16);
+        }
+        out(h)
+    }
+    #[inline(never)]
+    pub fn i16_i16_i32<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            h = h.rotate_left(5) ^ mul::mul_i16_i16_i32(a as i16, b as i16) as u32;
+        }
+        out(h)
+    }
+    #[inline(never)]
+    pub fn i16_u16_i32<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            h = h.rotate_left(5) ^ mul::mul_i16_u16_i32(a as i16, b as u16) as u32;
+        }
+        out(h)
+    }
+    #[inline(never)]
+    pub fn i32_i16_hi<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            h = h.rotate_left(5) ^ mul::mul_i32_i16_hi(a as i32, b as i16) as u32;
+        }
+        out(h)
+    }
+    #[inline(never)]
+    pub fn i32_i32_i64<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            let p = mul::mul_i32_i32_i64(a as i32, b as i32);
+            h = h.rotate_left(5) ^ (p as u32) ^ ((p >> 32) as u32).rotate_left(11);
+        }
+        out(h)
+    }
+}
+
 macro_rules! with_scalar {
     ($t:ty, [$($k:expr),* $(,)?]) => {{
         #[cfg(feature = "inclino")]
@@ -190,6 +265,11 @@ macro_rules! with_scalar {
             ("Scalar::sin_cos", scalar::sin_cos::<$t>),
             ("Scalar::normalize2", scalar::normalize2::<$t>),
             ("Scalar::normalize3", scalar::normalize3::<$t>),
+            ("qmath::mul::mul_u16_u16_u32 ×16", kern::u16_u16_u32::<$t>),
+            ("qmath::mul::mul_i16_i16_i32 ×16", kern::i16_i16_i32::<$t>),
+            ("qmath::mul::mul_i16_u16_i32 ×16", kern::i16_u16_i32::<$t>),
+            ("qmath::mul::mul_i32_i16_hi ×16", kern::i32_i16_hi::<$t>),
+            ("qmath::mul::mul_i32_i32_i64 ×16", kern::i32_i32_i64::<$t>),
         ];
         #[cfg(not(feature = "inclino"))]
         let ks: &[Kernel<$t>] = &[$($k,)*];
