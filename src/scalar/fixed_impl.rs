@@ -199,8 +199,8 @@ macro_rules! fixed_scalar {
                 // Σ x² is exact in the wide type (|x| < 1.23 for the lengths allowed, so
                 // each square is below 2^(2F+1)); minus 1, then to the accumulator's
                 // units 2^−(F+BITS): |e| ≤ 1/2 holds it with room.
-                let [x, y, z] = v.map(|c| c.to_bits() as $wide);
-                let e = x * x + y * y + z * z - ((1 as $wide) << (2 * F::U32));
+                let [x, y, z] = v.map(|c| c.to_bits());
+                let e = $mul(x, x) + $mul(y, y) + $mul(z, z) - ((1 as $wide) << (2 * F::U32));
                 e << (<$bits>::BITS - F::U32)
             }
             #[inline]
@@ -286,11 +286,13 @@ impl WideMulShift for i64 {
     type Narrow = i32;
     #[inline]
     fn wide_mul_shift(self, x: i32, s: u32) -> i64 {
-        let hi = self >> 32;
-        let lo = self & 0xffff_ffff;
-        // |hi| < 2^30 and |x| < 2^31: hi·x < 2^61; lo·x < 2^63.
-        let p_hi = hi * x as i64;
-        let p_lo = (lo * x as i64) >> 32;
+        let hi = (self >> 32) as i32; // |hi| < 2^30
+        let lo = self as u32;
+        // hi·x and lo·x exact on the widening kernel (no 64-bit multiply): lo = 2·(lo >> 1)
+        // + (lo & 1), with lo >> 1 < 2^31; |hi·x| < 2^61, |lo·x| < 2^63.
+        let p_hi = crate::qmath::mul::mul_i32_i32_i64(hi, x);
+        let half = crate::qmath::mul::mul_i32_i32_i64((lo >> 1) as i32, x);
+        let p_lo = (2 * half + if lo & 1 == 1 { x as i64 } else { 0 }) >> 32;
         (p_hi + p_lo) << (32 - s.min(32))
     }
 }
