@@ -292,19 +292,19 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
         }
         match recovered {
             Some(s) => {
-                if s > 3.0 * tau + 1.0 && std::env::var_os("SOAK_DEBUG").is_some() {
+                let aim_s = 3.0 * tau + 1.0;
+                if s > aim_s && std::env::var_os("SOAK_DEBUG").is_some() {
                     eprintln!(
-                        "{name}: slow ({s:.2} s, aim {:.2} s): {cfg:?} at {hz} Hz, class {class}, bias {:?}",
-                        3.0 * tau + 1.0,
+                        "{name}: slow ({s:.2} s, aim {aim_s:.2} s): {cfg:?} at {hz} Hz, class {class}, bias {:?}",
                         est.gyro_bias().map(|c| c.to_f64())
                     );
                 }
                 t.recover_worst_s = t.recover_worst_s.max(s);
                 t.recover_max_over_bound = t.recover_max_over_bound.max(s / bound_s);
-                t.recover_max_over_aim = t.recover_max_over_aim.max(s / (3.0 * tau + 1.0));
+                t.recover_max_over_aim = t.recover_max_over_aim.max(s / aim_s);
                 if rests(&cfg) {
                     t.rest_sequences += 1;
-                    t.rest_over_aim = t.rest_over_aim.max(s / (3.0 * tau + 1.0));
+                    t.rest_over_aim = t.rest_over_aim.max(s / aim_s);
                 }
             }
             None => {

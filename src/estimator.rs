@@ -693,13 +693,13 @@ impl<T: Scalar> UnitAcc<T> {
     }
 }
 
-/// The components a vector may have for a Newton step on its length (`| |R|² − 1 | ≤ 1/2`
-/// needs less): its exact length error then fits the accumulator of every format.
-const NEWTON_RANGE_NUM: i32 = 122;
+/// The largest component a vector may have for a Newton step on its length (the step
+/// itself needs `| |R|² − 1 | ≤ 1/2`): its exact length error then fits the accumulator of
+/// every format, and every format holds it (the narrowest range is ±4).
 const fn newton_range<T: Scalar>() -> Value<T> {
-    match Value::from_f64(NEWTON_RANGE_NUM as f64 / 100.0) {
+    match Value::from_f64(1.22) {
         Some(v) => v,
-        None => Value::saturating_int(1),
+        None => Value::saturating_int(1), // unreachable: every format holds 1.22
     }
 }
 

@@ -390,9 +390,9 @@ fn at_rest_is_flagged_only_with_the_tilt_at_rest() {
             .filter(|_| est.update([0.0, 0.0, 1.0], [0.0; 3], dt).at_rest)
             .count()
     };
-    // Still for 2 s: rest after 0.5 s of it (the first step only initializes).
-    let n = count(with);
-    assert!((140..=150).contains(&n), "{n} steps at rest");
+    // Still for 2 s at 100 Hz: the detector counts 0.01 s as 655/65536 s per step and
+    // needs 0.5 s (32,768/65,536), so it holds from the 51st step: 150 of the 200.
+    assert_eq!(count(with), 150);
     assert_eq!(count(without), 0);
     assert_eq!(
         count(Config {

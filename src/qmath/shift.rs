@@ -55,64 +55,47 @@ fn shr_i64_funnel(v: i64, k: u32) -> i64 {
     ((nhi as i64) << 32) | nlo as i64
 }
 
-/// Leading zeros of `x` (16 for 0). The chips without a count-leading-zeros instruction
-/// (AVR, ARMv6-M, RV32IMC) would call a library routine of 30 to 60 cycles for
-/// `leading_zeros`; a binary search of four tests is a fraction of that.
+/// Whether the target lacks a count-leading-zeros instruction (AVR, ARMv6-M, RV32IMC):
+/// there `leading_zeros` calls a library routine of 30 to 60 cycles, and a binary search of
+/// four tests is a fraction of that.
+const NO_CLZ: bool = cfg!(any(
+    target_arch = "avr",
+    target_arch = "riscv32",
+    all(target_arch = "arm", not(target_has_atomic = "32"))
+));
+
+/// Leading zeros of `x` (16 for 0).
 #[inline(always)]
 pub(crate) fn clz_u16(x: u16) -> u32 {
-    #[cfg(any(
-        target_arch = "avr",
-        target_arch = "riscv32",
-        all(target_arch = "arm", not(target_has_atomic = "32"))
-    ))]
-    {
+    if NO_CLZ {
         clz_u16_search(x)
-    }
-    #[cfg(not(any(
-        target_arch = "avr",
-        target_arch = "riscv32",
-        all(target_arch = "arm", not(target_has_atomic = "32"))
-    )))]
-    {
+    } else {
         x.leading_zeros()
     }
 }
 
-/// Leading zeros of `x` (32 for 0): as [`clz_u16`].
+/// Leading zeros of `x` (32 for 0).
 #[inline(always)]
 pub(crate) fn clz_u32(x: u32) -> u32 {
-    #[cfg(any(
-        target_arch = "avr",
-        target_arch = "riscv32",
-        all(target_arch = "arm", not(target_has_atomic = "32"))
-    ))]
-    {
-        if x >> 16 == 0 {
-            16 + clz_u16_search(x as u16)
-        } else {
-            clz_u16_search((x >> 16) as u16)
-        }
-    }
-    #[cfg(not(any(
-        target_arch = "avr",
-        target_arch = "riscv32",
-        all(target_arch = "arm", not(target_has_atomic = "32"))
-    )))]
-    {
+    if NO_CLZ {
+        clz_u32_search(x)
+    } else {
         x.leading_zeros()
     }
 }
 
-/// [`clz_u16`] by a binary search (compiled everywhere, so that the host tests it).
+/// [`clz_u32`] from the two halves' binary searches.
 #[inline(always)]
-#[cfg_attr(
-    not(any(
-        target_arch = "avr",
-        target_arch = "riscv32",
-        all(target_arch = "arm", not(target_has_atomic = "32"))
-    )),
-    allow(dead_code)
-)]
+fn clz_u32_search(x: u32) -> u32 {
+    if x >> 16 == 0 {
+        16 + clz_u16_search(x as u16)
+    } else {
+        clz_u16_search((x >> 16) as u16)
+    }
+}
+
+/// [`clz_u16`] by a binary search.
+#[inline(always)]
 fn clz_u16_search(x: u16) -> u32 {
     if x == 0 {
         return 16;
@@ -147,6 +130,7 @@ mod tests {
             assert_eq!(clz_u16(x), x.leading_zeros());
             for hi in [0u32, 1, 0x80, 0x8000, 0xFFFF] {
                 let w = (hi << 16) | x as u32;
+                assert_eq!(clz_u32_search(w), w.leading_zeros());
                 assert_eq!(clz_u32(w), w.leading_zeros());
             }
         }

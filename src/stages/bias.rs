@@ -54,6 +54,52 @@ impl Default for GyroBias {
 /// averaged over about 0.1 s.
 pub(crate) const TILT_TAU_AT_REST_S: f64 = 0.05;
 
+/// The tilt correction at rest of a bias stage: `1/τ_rest` per second, and the
+/// accelerometer weight of the current time step (`min(T/τ_rest, 1)`, or the estimator's own
+/// when larger), formed when the step changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct TiltAtRest<T: Scalar> {
+    rate: Option<Coef<T>>,
+    weight: Coef<T>,
+}
+
+impl<T: Scalar> TiltAtRest<T> {
+    /// From the setting (`None`: off); `invalid` when the time constant is not finite and
+    /// > 0, [`ConfigError::NotRepresentable`] when its rate does not fit `T`.
+    pub(crate) const fn new(tau_s: Option<f64>, invalid: ConfigError) -> Result<Self, ConfigError> {
+        let rate = match tau_s {
+            None => None,
+            Some(t) if t.is_finite() && t > 0.0 => match Coef::from_f64(1.0 / t) {
+                Some(c) => Some(c),
+                None => return Err(ConfigError::NotRepresentable),
+            },
+            Some(_) => return Err(invalid),
+        };
+        Ok(TiltAtRest {
+            rate,
+            weight: Coef::ZERO,
+        })
+    }
+
+    /// Follows a new time step.
+    #[inline]
+    pub(crate) fn retime(&mut self, k: &StepCoefs<T>) {
+        if let Some(r) = self.rate {
+            self.weight = r.times(k.dt).min_one().max(k.w_acc);
+        }
+    }
+
+    /// The weight of this step when the stage's rest detector holds (`at_rest`) and the
+    /// correction is on: [`GyroStage::rest_weight`].
+    #[inline]
+    pub(crate) fn weight(&self, at_rest: bool) -> Option<Coef<T>> {
+        match self.rate {
+            Some(_) if at_rest => Some(self.weight),
+            _ => None,
+        }
+    }
+}
+
 /// Seconds as unsigned Q16.16 (time counters), saturating.
 pub(crate) const fn q16(seconds: f64) -> u32 {
     let x = seconds * 65536.0;
@@ -82,9 +128,8 @@ pub struct BiasEstimator<T: Scalar> {
     online_rate: Option<Coef<T>>,
     startup_k: Coef<T>,
     online_k: Coef<T>,
-    /// The tilt correction at rest: `1/τ` per second, and the step's weight.
-    tilt_rate: Option<Coef<T>>,
-    tilt_w: Coef<T>,
+    tilt: TiltAtRest<T>,
+    /// The rest detector has held for `still_time_s`.
     at_rest: bool,
     bias: [T::Acc; 3],
     elapsed_q16: u32,
@@ -104,13 +149,9 @@ impl<T: Scalar> BiasEstimator<T> {
             None => true,
             Some(t) => t.is_finite() && t > 0.0,
         };
-        let tilt_rate = match s.tilt_tau_at_rest_s {
-            None => None,
-            Some(t) if t.is_finite() && t > 0.0 => match Coef::from_f64(1.0 / t) {
-                Some(c) => Some(c),
-                None => return Err(ConfigError::NotRepresentable),
-            },
-            Some(_) => return Err(ConfigError::GyroBias),
+        let tilt = match TiltAtRest::new(s.tilt_tau_at_rest_s, ConfigError::GyroBias) {
+            Ok(t) => t,
+            Err(e) => return Err(e),
         };
         let ok = s.startup_s.is_finite()
             && s.startup_s >= 0.0
@@ -153,8 +194,7 @@ impl<T: Scalar> BiasEstimator<T> {
                 online_rate,
                 startup_k: Coef::ZERO,
                 online_k: Coef::ZERO,
-                tilt_rate,
-                tilt_w: Coef::ZERO,
+                tilt,
                 at_rest: false,
                 bias: [T::ACC_ZERO; 3],
                 elapsed_q16: 0,
@@ -183,9 +223,7 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
             Some(r) => r.times(k.dt).min_one(),
             None => Coef::ZERO,
         };
-        if let Some(r) = self.tilt_rate {
-            self.tilt_w = r.times(k.dt).min_one().max(k.w_acc);
-        }
+        self.tilt.retime(k);
     }
 
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
@@ -253,9 +291,6 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     }
 
     fn rest_weight(&self) -> Option<Coef<T>> {
-        match self.tilt_rate {
-            Some(_) if self.at_rest => Some(self.tilt_w),
-            _ => None,
-        }
+        self.tilt.weight(self.at_rest)
     }
 }

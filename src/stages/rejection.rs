@@ -116,20 +116,21 @@ impl<T: Scalar> Gate<T> for AccelRejection<T> {
     }
 
     fn screen(&mut self, s: &Screen<'_, T>) -> Verdict {
-        // The gyro-predicted gravity direction, to first order: R + R×(ω·T).
-        let predicted = match s.rates {
-            Some(w) => {
-                let d = w.map(|x| x.mul_coef(s.k.dt));
-                let [c0, c1, c2] = cross(s.rest, d);
-                let [r0, r1, r2] = s.rest;
-                [r0.add_s(c0), r1.add_s(c1), r2.add_s(c2)]
-            }
-            None => s.rest,
-        };
+        // At rest the accelerometer measures gravity alone: it is let in. Otherwise it is
+        // compared with the gyro-predicted gravity direction, to first order R + R×(ω·T);
         // `<` is false for NaN (floats): a NaN vector cannot reach this gate.
-        // At rest the accelerometer measures gravity alone: it is let in.
-        let disagrees = !s.at_rest
-            && (dot(s.unit, predicted) < self.min_cos.get() || self.rejects(s.accel_norm));
+        let disagrees = !s.at_rest && {
+            let predicted = match s.rates {
+                Some(w) => {
+                    let d = w.map(|x| x.mul_coef(s.k.dt));
+                    let [c0, c1, c2] = cross(s.rest, d);
+                    let [r0, r1, r2] = s.rest;
+                    [r0.add_s(c0), r1.add_s(c1), r2.add_s(c2)]
+                }
+                None => s.rest,
+            };
+            dot(s.unit, predicted) < self.min_cos.get() || self.rejects(s.accel_norm)
+        };
         let dt = s.k.dt_q16;
         if disagrees {
             self.trigger_q16 = self.trigger_q16.saturating_add(dt).min(self.recovery_q16);

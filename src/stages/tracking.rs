@@ -3,7 +3,7 @@
 //! with `Rest` (the integral term of a PI observer, as Mahony's filter; VQF estimates the
 //! bias in motion too).
 
-use super::bias::{q16, TILT_TAU_AT_REST_S};
+use super::bias::{q16, TiltAtRest, TILT_TAU_AT_REST_S};
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{cross, sub3, within, StepCoefs};
@@ -82,10 +82,10 @@ impl Default for BiasTracking {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BiasTracker<T: Scalar> {
     rest_rate: Value<T>,
-    rest_accel: Option<Value<T>>,
-    /// [`JUMP`] times the rest thresholds (saturated to `T`'s range).
+    /// The accelerometer's steadiness threshold and [`JUMP`] times it.
+    rest_accel: Option<(Value<T>, Value<T>)>,
+    /// [`JUMP`] times the rest rate (both jumps saturated to `T`'s range).
     rate_jump: Value<T>,
-    accel_jump: Value<T>,
     max_bias: Value<T>,
     rest_needed_q16: u32,
     rest_done_needed_q16: u32,
@@ -99,9 +99,7 @@ pub struct BiasTracker<T: Scalar> {
     rest_k: Coef<T>,
     motion_k: Coef<T>,
     rested_k: Coef<T>,
-    /// The tilt correction at rest: `1/τ` per second, and the step's weight.
-    tilt_rate: Option<Coef<T>>,
-    tilt_w: Coef<T>,
+    tilt: TiltAtRest<T>,
     /// The low-passed gyro, rad/s, with guard bits.
     lpf: [T::Acc; 3],
     /// The low-passed accelerometer, g, with guard bits.
@@ -159,10 +157,6 @@ impl<T: Scalar> BiasTracker<T> {
             && match s.rest_accel_g {
                 Some(g) => positive(g),
                 None => true,
-            }
-            && match s.tilt_tau_at_rest_s {
-                Some(t) => positive(t),
-                None => true,
             })
         {
             return Err(ConfigError::BiasTracking);
@@ -189,16 +183,13 @@ impl<T: Scalar> BiasTracker<T> {
             },
             None => None,
         };
-        let tilt_rate = match s.tilt_tau_at_rest_s {
-            Some(t) => match rate::<T>(t) {
-                Ok(c) => Some(c),
-                Err(e) => return Err(e),
-            },
-            None => None,
+        let tilt = match TiltAtRest::new(s.tilt_tau_at_rest_s, ConfigError::BiasTracking) {
+            Ok(t) => t,
+            Err(e) => return Err(e),
         };
         let rest_accel = match s.rest_accel_g {
             Some(g) => match Value::from_f64(g) {
-                Some(v) => Some(v),
+                Some(v) => Some((v, value_or_max(JUMP * g))),
                 None => return Err(ConfigError::NotRepresentable),
             },
             None => None,
@@ -211,12 +202,6 @@ impl<T: Scalar> BiasTracker<T> {
                 rest_rate,
                 rest_accel,
                 rate_jump: value_or_max(JUMP * s.rest_rate_rad_s),
-                accel_jump: value_or_max(
-                    JUMP * match s.rest_accel_g {
-                        Some(g) => g,
-                        None => 1.0,
-                    },
-                ),
                 max_bias,
                 rest_needed_q16: q16(s.rest_time_s),
                 rest_done_needed_q16: q16(3.0 * s.rest_tau_s),
@@ -229,8 +214,7 @@ impl<T: Scalar> BiasTracker<T> {
                 rest_k: Coef::ZERO,
                 motion_k: Coef::ZERO,
                 rested_k: Coef::ZERO,
-                tilt_rate,
-                tilt_w: Coef::ZERO,
+                tilt,
                 lpf: [T::ACC_ZERO; 3],
                 acc_lpf: [T::ACC_ZERO; 3],
                 bias: [T::ACC_ZERO; 3],
@@ -281,9 +265,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             Some(r) => r.times(k.w_acc).min_one(),
             None => Coef::ZERO,
         };
-        if let Some(r) = self.tilt_rate {
-            self.tilt_w = r.times(k.dt).min_one().max(k.w_acc);
-        }
+        self.tilt.retime(k);
     }
 
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
@@ -297,19 +279,20 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         }
         let steady = match (self.rest_accel, accel) {
             (None, _) => true,
-            (Some(lim), Some((a, _))) => {
+            (Some((lim, jump)), Some((a, _))) => {
                 let [l0, l1, l2] = self.acc_lpf;
                 let [f0, f1, f2] = self.acc_lpf.map(T::from_acc);
                 let [a0, a1, a2] = a;
                 let (d0, d1, d2) = (a0.sub_s(f0), a1.sub_s(f1), a2.sub_s(f2));
-                self.acc_lpf = [
-                    T::acc_mul_coef(l0, d0, self.filter_k),
-                    T::acc_mul_coef(l1, d1, self.filter_k),
-                    T::acc_mul_coef(l2, d2, self.filter_k),
-                ];
-                if !within([d0, d1, d2], self.accel_jump) {
-                    self.acc_lpf = a.map(T::to_acc);
-                }
+                self.acc_lpf = if within([d0, d1, d2], jump) {
+                    [
+                        T::acc_mul_coef(l0, d0, self.filter_k),
+                        T::acc_mul_coef(l1, d1, self.filter_k),
+                        T::acc_mul_coef(l2, d2, self.filter_k),
+                    ]
+                } else {
+                    a.map(T::to_acc)
+                };
                 let lim = lim.get();
                 d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim
             }
@@ -404,10 +387,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
     }
 
     fn rest_weight(&self) -> Option<Coef<T>> {
-        match self.tilt_rate {
-            Some(_) if self.tilt_at_rest => Some(self.tilt_w),
-            _ => None,
-        }
+        self.tilt.weight(self.tilt_at_rest)
     }
 
     fn bias(&self) -> [T; 3] {

@@ -199,8 +199,14 @@ mod kern {
             b.wrapping_mul(22_695_477).wrapping_add(s ^ 0x5bd1_e995),
         )
     }
+    /// Folds `product(a, b)` over the row's operand pairs into the two outputs' bits.
     #[inline(always)]
-    fn out<T: Scalar>(h: u32) -> [T; 2] {
+    fn fold<T: Scalar>(r: [T; 5], product: impl Fn(u32, u32) -> u32) -> [T; 2] {
+        let mut h = 0u32;
+        for k in 0..PAIRS {
+            let (a, b) = operands(r, k);
+            h = h.rotate_left(5) ^ product(a, b);
+        }
         [
             T::from_raw((h >> 16) as i64),
             T::from_raw((h & 0xffff) as i64),
@@ -208,49 +214,26 @@ mod kern {
     }
     #[inline(never)]
     pub fn u16_u16_u32<T: Scalar>(r: [T; 5]) -> [T; 2] {
-        let mut h = 0u32;
-        for k in 0..PAIRS {
-            let (a, b) = operands(r, k);
-            h = h.rotate_left(5) ^ mul::mul_u16_u16_u32(a as u16, b as u16);
-        }
-        out(h)
+        fold(r, |a, b| mul::mul_u16_u16_u32(a as u16, b as u16))
     }
     #[inline(never)]
     pub fn i16_i16_i32<T: Scalar>(r: [T; 5]) -> [T; 2] {
-        let mut h = 0u32;
-        for k in 0..PAIRS {
-            let (a, b) = operands(r, k);
-            h = h.rotate_left(5) ^ mul::mul_i16_i16_i32(a as i16, b as i16) as u32;
-        }
-        out(h)
+        fold(r, |a, b| mul::mul_i16_i16_i32(a as i16, b as i16) as u32)
     }
     #[inline(never)]
     pub fn i16_u16_i32<T: Scalar>(r: [T; 5]) -> [T; 2] {
-        let mut h = 0u32;
-        for k in 0..PAIRS {
-            let (a, b) = operands(r, k);
-            h = h.rotate_left(5) ^ mul::mul_i16_u16_i32(a as i16, b as u16) as u32;
-        }
-        out(h)
+        fold(r, |a, b| mul::mul_i16_u16_i32(a as i16, b as u16) as u32)
     }
     #[inline(never)]
     pub fn i32_i16_hi<T: Scalar>(r: [T; 5]) -> [T; 2] {
-        let mut h = 0u32;
-        for k in 0..PAIRS {
-            let (a, b) = operands(r, k);
-            h = h.rotate_left(5) ^ mul::mul_i32_i16_hi(a as i32, b as i16) as u32;
-        }
-        out(h)
+        fold(r, |a, b| mul::mul_i32_i16_hi(a as i32, b as i16) as u32)
     }
     #[inline(never)]
     pub fn i32_i32_i64<T: Scalar>(r: [T; 5]) -> [T; 2] {
-        let mut h = 0u32;
-        for k in 0..PAIRS {
-            let (a, b) = operands(r, k);
+        fold(r, |a, b| {
             let p = mul::mul_i32_i32_i64(a as i32, b as i32);
-            h = h.rotate_left(5) ^ (p as u32) ^ ((p >> 32) as u32).rotate_left(11);
-        }
-        out(h)
+            (p as u32) ^ ((p >> 32) as u32).rotate_left(11)
+        })
     }
 }
 
