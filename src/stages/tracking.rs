@@ -284,15 +284,14 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
                 let [f0, f1, f2] = self.acc_lpf.map(T::from_acc);
                 let [a0, a1, a2] = a;
                 let (d0, d1, d2) = (a0.sub_s(f0), a1.sub_s(f1), a2.sub_s(f2));
-                self.acc_lpf = if within([d0, d1, d2], jump) {
-                    [
-                        T::acc_mul_coef(l0, d0, self.filter_k),
-                        T::acc_mul_coef(l1, d1, self.filter_k),
-                        T::acc_mul_coef(l2, d2, self.filter_k),
-                    ]
-                } else {
-                    a.map(T::to_acc)
-                };
+                self.acc_lpf = [
+                    T::acc_mul_coef(l0, d0, self.filter_k),
+                    T::acc_mul_coef(l1, d1, self.filter_k),
+                    T::acc_mul_coef(l2, d2, self.filter_k),
+                ];
+                if !within([d0, d1, d2], jump) {
+                    self.acc_lpf = a.map(T::to_acc);
+                }
                 let lim = lim.get();
                 d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim
             }
