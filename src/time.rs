@@ -37,7 +37,7 @@ impl<T: Scalar> TimeStep<T> {
             return Err(ConfigError::TimeStep);
         }
         match Coef::from_f64(seconds) {
-            Some(coef) if !coef_is_zero(coef) => Ok(TimeStep { coef }),
+            Some(coef) if !coef.is_zero() => Ok(TimeStep { coef }),
             _ => Err(ConfigError::TimeStep),
         }
     }
@@ -45,7 +45,7 @@ impl<T: Scalar> TimeStep<T> {
     /// The step of a sample rate, `1/hz` s (`hz` ≥ 1), in integer arithmetic.
     pub const fn from_hz(hz: u32) -> Result<Self, ConfigError> {
         match Coef::from_ratio(1, hz) {
-            Some(coef) if hz > 0 && !coef_is_zero(coef) => Ok(TimeStep { coef }),
+            Some(coef) if hz > 0 && !coef.is_zero() => Ok(TimeStep { coef }),
             _ => Err(ConfigError::TimeStep),
         }
     }
@@ -72,11 +72,6 @@ impl<T: Scalar> TimeStep<T> {
     pub fn seconds(&self) -> f64 {
         self.coef.to_f64()
     }
-}
-
-/// A step that rounded to a zero coefficient (a positive step too small for the format).
-const fn coef_is_zero<T: Scalar>(c: Coef<T>) -> bool {
-    c.mant == 0
 }
 
 /// A timer: turns a count of ticks into a [`TimeStep`] by one integer multiply.

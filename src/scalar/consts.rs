@@ -17,6 +17,7 @@
 //! compile time in a `const`, on the host when called at run time.
 
 use super::{Format, Scalar};
+use crate::qmath::mul::{mul_i16_i16_i32, mul_i32_i32_i64};
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -144,10 +145,12 @@ const fn mant_bits(bits: u32) -> u32 {
 }
 
 /// A multiply coefficient for `T`: for fixed point `mant · 2^−shift` with `|mant|` below
-/// `2^(BITS−1)`, normalized to use the full mantissa; for floats the value's bits.
+/// `2^(BITS−1)`, normalized to use the full mantissa; for floats the value's bits (an `f64`'s
+/// high word in `mant`, its low word in `shift`). Two 32-bit words: what a step copies and
+/// compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Coef<T> {
-    pub(crate) mant: i64,
+    pub(crate) mant: i32,
     pub(crate) shift: u32,
     _t: PhantomData<fn() -> T>,
 }
@@ -162,16 +165,43 @@ impl<T: Scalar> Coef<T> {
 
     /// One.
     pub const ONE: Self = match T::FORMAT {
-        Format::F32 => Self::raw(1.0f32.to_bits() as i64, 0),
-        Format::F64 => Self::raw(1.0f64.to_bits() as i64, 0),
+        Format::F32 => Self::bits32(1.0f32.to_bits()),
+        Format::F64 => Self::bits64(1.0f64.to_bits()),
         Format::Fixed { bits, .. } => Self::raw(1i64 << (mant_bits(bits) - 1), mant_bits(bits) - 1),
     };
 
+    /// A fixed-point coefficient (`|mant| < 2^31`).
     const fn raw(mant: i64, shift: u32) -> Self {
         Coef {
-            mant,
+            mant: mant as i32,
             shift,
             _t: PhantomData,
+        }
+    }
+
+    /// An `f32` coefficient from the value's bits.
+    const fn bits32(bits: u32) -> Self {
+        Coef {
+            mant: bits as i32,
+            shift: 0,
+            _t: PhantomData,
+        }
+    }
+
+    /// An `f64` coefficient from the value's bits.
+    const fn bits64(bits: u64) -> Self {
+        Coef {
+            mant: (bits >> 32) as u32 as i32,
+            shift: bits as u32,
+            _t: PhantomData,
+        }
+    }
+
+    /// Whether the coefficient is zero (for floats: `+0.0`).
+    pub(crate) const fn is_zero(self) -> bool {
+        match T::FORMAT {
+            Format::Fixed { .. } => self.mant == 0,
+            Format::F32 | Format::F64 => self.mant == 0 && self.shift == 0,
         }
     }
 
@@ -187,9 +217,9 @@ impl<T: Scalar> Coef<T> {
                 if !f.is_finite() {
                     return None;
                 }
-                Some(Self::raw(f.to_bits() as i64, 0))
+                Some(Self::bits32(f.to_bits()))
             }
-            Format::F64 => Some(Self::raw(k.to_bits() as i64, 0)),
+            Format::F64 => Some(Self::bits64(k.to_bits())),
             Format::Fixed { bits, .. } => {
                 if k == 0.0 {
                     return Some(Self::ZERO);
@@ -226,11 +256,8 @@ impl<T: Scalar> Coef<T> {
         match T::FORMAT {
             // In f64, where both are exact, then rounded once more: correctly rounded (an
             // f32 division of the rounded operands is not, beyond 2^24).
-            Format::F32 => Some(Self::raw(
-                ((num as f64 / den as f64) as f32).to_bits() as i64,
-                0,
-            )),
-            Format::F64 => Some(Self::raw((num as f64 / den as f64).to_bits() as i64, 0)),
+            Format::F32 => Some(Self::bits32(((num as f64 / den as f64) as f32).to_bits())),
+            Format::F64 => Some(Self::bits64((num as f64 / den as f64).to_bits())),
             Format::Fixed { bits, .. } => {
                 let mb = mant_bits(bits);
                 // q = num · 2^shift / den, rounded, with shift chosen from the bit lengths so
@@ -260,7 +287,8 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn from_value(x: T) -> Self {
         match T::FORMAT {
-            Format::F32 | Format::F64 => Self::raw(x.to_raw(), 0),
+            Format::F32 => Self::bits32(x.to_raw() as u32),
+            Format::F64 => Self::bits64(x.to_raw() as u64),
             Format::Fixed { bits, frac } => Self::normalized(x.to_raw(), frac as i32, bits),
         }
     }
@@ -270,8 +298,8 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn mul_count(self, n: u32) -> Self {
         match T::FORMAT {
-            Format::F32 => Self::raw((self.f32() * n as f32).to_bits() as i64, 0),
-            Format::F64 => Self::raw((self.f64() * n as f64).to_bits() as i64, 0),
+            Format::F32 => Self::bits32((self.f32() * n as f32).to_bits()),
+            Format::F64 => Self::bits64((self.f64() * n as f64).to_bits()),
             Format::Fixed { bits, .. } if bits <= 16 => {
                 let len = 32 - n.leading_zeros() as i32;
                 let (m, r) = if len <= 15 {
@@ -281,11 +309,11 @@ impl<T: Scalar> Coef<T> {
                     ((((n >> (r - 1)) + 1) >> 1) as i32, r) // ≤ 2^15
                 };
                 // |m| ≤ 2^15, |mant| < 2^15: the product fits i32.
-                Self::normalized_i32(m * self.mant as i32, self.shift as i32 - r)
+                Self::normalized_i32(m * self.mant, self.shift as i32 - r)
             }
             // n < 2^32, |mant| < 2^31: the product fits i64.
             Format::Fixed { bits, .. } => {
-                Self::normalized(n as i64 * self.mant, self.shift as i32, bits)
+                Self::normalized(n as i64 * self.mant as i64, self.shift as i32, bits)
             }
         }
     }
@@ -328,16 +356,16 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn times(self, o: Self) -> Self {
         match T::FORMAT {
-            Format::F32 => Self::raw((self.f32() * o.f32()).to_bits() as i64, 0),
-            Format::F64 => Self::raw((self.f64() * o.f64()).to_bits() as i64, 0),
+            Format::F32 => Self::bits32((self.f32() * o.f32()).to_bits()),
+            Format::F64 => Self::bits64((self.f64() * o.f64()).to_bits()),
             Format::Fixed { bits, .. } => {
                 let shift = self.shift as i32 + o.shift as i32;
                 if bits <= 16 {
                     // |mant| < 2^15 each: the product fits i32 exactly.
-                    let p = (self.mant as i32) * (o.mant as i32);
+                    let p = mul_i16_i16_i32(self.mant as i16, o.mant as i16);
                     Self::normalized_i32(p, shift)
                 } else {
-                    Self::normalized(self.mant * o.mant, shift, bits)
+                    Self::normalized(mul_i32_i32_i64(self.mant, o.mant), shift, bits)
                 }
             }
         }
@@ -375,13 +403,13 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn double(self) -> Self {
         match T::FORMAT {
-            Format::F32 => Self::raw((2.0 * self.f32()).to_bits() as i64, 0),
-            Format::F64 => Self::raw((2.0 * self.f64()).to_bits() as i64, 0),
+            Format::F32 => Self::bits32((2.0 * self.f32()).to_bits()),
+            Format::F64 => Self::bits64((2.0 * self.f64()).to_bits()),
             Format::Fixed { bits, .. } => {
                 if self.shift > 0 {
-                    Self::raw(self.mant, self.shift - 1)
+                    Self::raw(self.mant as i64, self.shift - 1)
                 } else {
-                    Self::normalized(self.mant * 2, 0, bits)
+                    Self::normalized(self.mant as i64 * 2, 0, bits)
                 }
             }
         }
@@ -391,12 +419,12 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn min_one(self) -> Self {
         match T::FORMAT {
-            Format::F32 => Self::raw(self.f32().min(1.0).to_bits() as i64, 0),
-            Format::F64 => Self::raw(self.f64().min(1.0).to_bits() as i64, 0),
+            Format::F32 => Self::bits32(self.f32().min(1.0).to_bits()),
+            Format::F64 => Self::bits64(self.f64().min(1.0).to_bits()),
             Format::Fixed { bits, .. } => {
                 let mb = mant_bits(bits);
                 // mant · 2^−shift ≥ 1  ⇔  mant ≥ 2^shift (mant < 2^mb).
-                if self.shift < mb && self.mant >= (1i64 << self.shift) {
+                if self.shift < mb && self.mant as i64 >= (1i64 << self.shift) {
                     Self::ONE
                 } else {
                     self
@@ -409,8 +437,8 @@ impl<T: Scalar> Coef<T> {
     #[inline]
     pub fn max(self, o: Self) -> Self {
         match T::FORMAT {
-            Format::F32 => Self::raw(self.f32().max(o.f32()).to_bits() as i64, 0),
-            Format::F64 => Self::raw(self.f64().max(o.f64()).to_bits() as i64, 0),
+            Format::F32 => Self::bits32(self.f32().max(o.f32()).to_bits()),
+            Format::F64 => Self::bits64(self.f64().max(o.f64()).to_bits()),
             Format::Fixed { .. } => {
                 // Both normalized to the full mantissa: a smaller shift is a larger value.
                 let self_larger = if o.mant <= 0 {
@@ -482,7 +510,7 @@ impl<T: Scalar> Coef<T> {
     }
     #[inline(always)]
     pub(crate) fn f64(self) -> f64 {
-        f64::from_bits(self.mant as u64)
+        f64::from_bits(((self.mant as u32 as u64) << 32) | self.shift as u64)
     }
 }
 
