@@ -43,7 +43,7 @@
 //! ```
 
 use crate::estimator::{Estimator, Mode};
-use crate::scalar::{pow2, Format, Scalar, Value};
+use crate::scalar::{map3, pow2, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration};
 
 /// Roll `φ = atan2(y, z)`, rad, in `[−π, π]`, of an "up" vector `[x, y, z]` in the sensor
@@ -92,7 +92,7 @@ pub fn roll_pitch<T: Scalar>(up: [T; 3]) -> [T; 2] {
 /// `Rest`): 1 g, pointing down.
 #[inline]
 pub fn gravity<T: Scalar>(up: [T; 3]) -> [T; 3] {
-    up.map(T::neg_s)
+    map3(up, T::neg_s)
 }
 
 /// The linear acceleration `accel − up`, g, in the sensor frame: the accelerometer reading

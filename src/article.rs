@@ -22,7 +22,7 @@
 
 use crate::error::ConfigError;
 use crate::estimator::{with_sign, Mode, StepCoefs, Turn, UnitAcc};
-use crate::scalar::{Coef, Scalar, Value};
+use crate::scalar::{map3, Coef, Scalar, Value};
 
 /// How `RxGyro` and `RyGyro` are computed from the integrated angles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -243,7 +243,7 @@ impl<T: Scalar> Mode<T> for Article<T> {
             }
         };
         let (base, acc) = match rgyro {
-            Some(r) => (r, r.map(T::to_acc)),
+            Some(r) => (r, map3(r, T::to_acc)),
             None => (prev, self.unit.acc),
         };
         let acc = match vote {

@@ -29,7 +29,7 @@
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::scalar::{Coef, Format, Scalar, Value};
+use crate::scalar::{map3, Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
 
@@ -107,8 +107,8 @@ impl<T: Scalar> Turn<T> {
     #[inline]
     pub fn new(w: [T; 3], dt: Coef<T>) -> Self {
         Turn {
-            half: w.map(T::half),
-            step: w.map(|x| x.mul_coef(dt)),
+            half: map3(w, T::half),
+            step: map3(w, |x| x.mul_coef(dt)),
         }
     }
 }
@@ -539,7 +539,7 @@ where
     /// The inclination of `Rest` to each axis, `[Axr, Ayr, Azr]` in radians
     /// (`acos` of the direction cosines).
     pub fn inclination(&self) -> [T; 3] {
-        self.rest.map(acos)
+        map3(self.rest, acos)
     }
 
     /// The projection angles `[Axz, Ayz]` of `Rest`, radians:
@@ -621,7 +621,7 @@ impl<T: Scalar> UnitAcc<T> {
     /// Sets the accumulator to a unit vector.
     #[inline]
     pub(crate) fn set(&mut self, unit: [T; 3]) {
-        self.acc = unit.map(T::to_acc);
+        self.acc = map3(unit, T::to_acc);
     }
 
     /// `acc + w·(a − r)` per component, in the accumulator's precision.
@@ -644,7 +644,7 @@ impl<T: Scalar> UnitAcc<T> {
     /// Returns `Rest`, unchanged from `prev` when `acc` is zero or not finite.
     #[inline]
     pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
-        let mut now = acc.map(T::from_acc);
+        let mut now = map3(acc, T::from_acc);
         // Components within ±1.22 keep the exact length error inside the accumulator.
         if let Some(limit) = self
             .newton_limit
@@ -669,7 +669,7 @@ impl<T: Scalar> UnitAcc<T> {
                         T::newton(c1, n1, e),
                         T::newton(c2, n2, e),
                     ];
-                    now = acc.map(T::from_acc);
+                    now = map3(acc, T::from_acc);
                     if last {
                         break;
                     }

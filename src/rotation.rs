@@ -15,7 +15,7 @@
 //! ```
 
 use crate::estimator::{turn, Mode, StepCoefs, Turn, UnitAcc};
-use crate::scalar::Scalar;
+use crate::scalar::{map3, Scalar};
 
 /// The rotation mode: `Rest(n) = normalize(Rgyro + wa·(Racc − Rest(n−1)))` with
 /// `Rgyro = R + R×d + ½(R×d)×d`, the turn of `R = Rest(n−1)` by `d = ω·T` to second order
@@ -74,7 +74,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         // measured angle.
         let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.dt);
         if let Some(a) = vote {
-            acc = UnitAcc::correct(acc, a, acc.map(T::from_acc), k.w_acc);
+            acc = UnitAcc::correct(acc, a, map3(acc, T::from_acc), k.w_acc);
         }
         *rest = self.unit.settle(acc, r);
         false

@@ -1,7 +1,7 @@
 //! [`Scalar`] for the signed Q formats of the `fixed` crate: `FixedI32<F>` (16 ≤ F ≤ 29)
 //! and `FixedI16<F>` (8 ≤ F ≤ 13), on the kernels of [`crate::qmath`].
 
-use super::{sealed, Coef, Format, Scalar};
+use super::{map3, sealed, Coef, Format, Scalar};
 use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, U13, U16, U29, U8};
 use fixed::{FixedI16, FixedI32};
 
@@ -109,7 +109,7 @@ macro_rules! fixed_scalar {
                 Self::from_bits($sqrt(self.to_bits(), F::U32))
             }
             fn normalize3(v: [Self; 3]) -> Option<([Self; 3], Self)> {
-                let b = v.map(|x| x.to_bits());
+                let b = map3(v, |x| x.to_bits());
                 let m = b[0].unsigned_abs() | b[1].unsigned_abs() | b[2].unsigned_abs();
                 if m == 0 {
                     return None;
@@ -118,18 +118,18 @@ macro_rules! fixed_scalar {
                 // shifting left; a right shift drops bits far below the largest one.
                 let shift = scale_shift($clz(m) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
-                let s = b.map(|x| shl_signed::<$wide>(x as $wide, shift) as $bits);
+                let s = map3(b, |x| shl_signed::<$wide>(x as $wide, shift) as $bits);
                 // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
                 // inside the narrow type (F <= BITS − 3).
                 let sum = ($mul(s[0], s[0]) + $mul(s[1], s[1]) + $mul(s[2], s[2])) >> F::U32;
                 let sum = sum as $bits;
                 let r = $rsqrt(sum, F::U32); // in (0.57, 2]·2^F
                 let half = 1 << (F::U32 - 1);
-                let unit = s.map(|x| sat::<$bits, $wide>(($mul(x, r) + half) >> F::U32));
+                let unit = map3(s, |x| sat::<$bits, $wide>(($mul(x, r) + half) >> F::U32));
                 // |v| = sum · rsqrt(sum), scaled back: no second root.
                 let norm = ($mul(sum, r) + half) >> F::U32;
                 let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
-                Some((unit.map(Self::from_bits), Self::from_bits(norm)))
+                Some((map3(unit, Self::from_bits), Self::from_bits(norm)))
             }
             fn normalize2(a: Self, b: Self) -> Option<(Self, Self)> {
                 let (a, b) = (a.to_bits(), b.to_bits());
@@ -199,7 +199,7 @@ macro_rules! fixed_scalar {
                 // Σ x² is exact in the wide type (|x| < 1.23 for the lengths allowed, so
                 // each square is below 2^(2F+1)); minus 1, then to the accumulator's
                 // units 2^−(F+BITS): |e| ≤ 1/2 holds it with room.
-                let [x, y, z] = v.map(|c| c.to_bits());
+                let [x, y, z] = map3(v, |c| c.to_bits());
                 let e = $mul(x, x) + $mul(y, y) + $mul(z, z) - ((1 as $wide) << (2 * F::U32));
                 e << (<$bits>::BITS - F::U32)
             }

@@ -31,6 +31,14 @@ mod float_impl;
 pub(crate) use consts::pow2;
 pub use consts::{Coef, CountCoef, Value};
 
+/// `[f(v[0]), f(v[1]), f(v[2])]`: what `array::map` does, written out so that it is inlined
+/// at every opt-level (at "z" on AVR, `map` stays a call through its drain iterator and
+/// copies the arrays).
+#[inline(always)]
+pub(crate) fn map3<A: Copy, B>(v: [A; 3], f: impl Fn(A) -> B) -> [B; 3] {
+    [f(v[0]), f(v[1]), f(v[2])]
+}
+
 mod sealed {
     pub trait Sealed {}
 }

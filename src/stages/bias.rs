@@ -4,7 +4,7 @@
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{sub3, StepCoefs};
-use crate::scalar::{Coef, Scalar, Value};
+use crate::scalar::{map3, Coef, Scalar, Value};
 
 /// The settings of [`BiasEstimator`], in physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -269,11 +269,11 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     }
 
     fn bias(&self) -> [T; 3] {
-        self.bias.map(T::from_acc)
+        map3(self.bias, T::from_acc)
     }
 
     fn set_bias(&mut self, bias: [T; 3]) {
-        self.bias = bias.map(T::to_acc);
+        self.bias = map3(bias, T::to_acc);
     }
 
     fn reset(&mut self) {

@@ -4,7 +4,7 @@
 use super::AccelFilter;
 use crate::error::ConfigError;
 use crate::estimator::{turn, within, StepCoefs, Turn};
-use crate::scalar::{Coef, Scalar, Value};
+use crate::scalar::{map3, Coef, Scalar, Value};
 
 /// Low-passes the accelerometer with a time constant, in a frame turned with the gyro, and
 /// votes for the filtered direction.
@@ -45,7 +45,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         self.k = self.rate.times(k.dt).min_one();
     }
     fn reset(&mut self, accel: [T; 3]) {
-        self.state = accel.map(T::to_acc);
+        self.state = map3(accel, T::to_acc);
     }
     fn vote(
         &mut self,
@@ -58,19 +58,19 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     ) -> Option<[T; 3]> {
         let mut lpf = self.state;
         if let Some(w) = w {
-            lpf = turn(lpf, lpf.map(T::from_acc), w, k.two_dt, k.dt);
+            lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
         }
         // The second-order turn lengthens the vector by about |ω·T|⁴/8 per step, and a
         // float can overflow: a filtered vector beyond LIMIT g (or not finite) has lost its
         // meaning, and restarts from the sample (or from Rest when there is none).
         let limit = const { Value::saturating_int(LIMIT_G) };
-        let mut now = lpf.map(T::from_acc);
+        let mut now = map3(lpf, T::from_acc);
         if !within(now, limit) {
             now = match unit {
                 Some(_) if within(accel, limit) => accel,
                 _ => rest,
             };
-            lpf = now.map(T::to_acc);
+            lpf = map3(now, T::to_acc);
         }
         let vote = if usable {
             let [n0, n1, n2] = now;
@@ -81,7 +81,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
                 T::acc_mul_coef(l1, a1.sub_s(n1), self.k),
                 T::acc_mul_coef(l2, a2.sub_s(n2), self.k),
             ];
-            T::normalize3(lpf.map(T::from_acc)).map(|(u, _)| u)
+            T::normalize3(map3(lpf, T::from_acc)).map(|(u, _)| u)
         } else {
             None
         };

@@ -7,7 +7,7 @@ use super::bias::q16;
 use super::{Gate, Screen, Verdict};
 use crate::error::ConfigError;
 use crate::estimator::{cross, dot};
-use crate::scalar::{Scalar, Value};
+use crate::scalar::{map3, Scalar, Value};
 
 /// The settings of [`AccelRejection`], in physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,7 +122,7 @@ impl<T: Scalar> Gate<T> for AccelRejection<T> {
         let disagrees = !s.at_rest && {
             let predicted = match s.rates {
                 Some(w) => {
-                    let d = w.map(|x| x.mul_coef(s.k.dt));
+                    let d = map3(w, |x| x.mul_coef(s.k.dt));
                     let [c0, c1, c2] = cross(s.rest, d);
                     let [r0, r1, r2] = s.rest;
                     [r0.add_s(c0), r1.add_s(c1), r2.add_s(c2)]

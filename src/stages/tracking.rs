@@ -7,7 +7,7 @@ use super::bias::{q16, TiltAtRest, TILT_TAU_AT_REST_S};
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{cross, sub3, within, StepCoefs};
-use crate::scalar::{Coef, Scalar, Value};
+use crate::scalar::{map3, Coef, Scalar, Value};
 
 /// The settings of [`BiasTracker`], in physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -271,9 +271,9 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
         if !self.started {
             // The low-passes start from the first readings.
-            self.lpf = gyro.map(T::to_acc);
+            self.lpf = map3(gyro, T::to_acc);
             if let Some((a, _)) = accel {
-                self.acc_lpf = a.map(T::to_acc);
+                self.acc_lpf = map3(a, T::to_acc);
             }
             self.started = true;
         }
@@ -281,7 +281,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             (None, _) => true,
             (Some((lim, jump)), Some((a, _))) => {
                 let [l0, l1, l2] = self.acc_lpf;
-                let [f0, f1, f2] = self.acc_lpf.map(T::from_acc);
+                let [f0, f1, f2] = map3(self.acc_lpf, T::from_acc);
                 let [a0, a1, a2] = a;
                 let (d0, d1, d2) = (a0.sub_s(f0), a1.sub_s(f1), a2.sub_s(f2));
                 self.acc_lpf = [
@@ -290,7 +290,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
                     T::acc_mul_coef(l2, d2, self.filter_k),
                 ];
                 if !within([d0, d1, d2], jump) {
-                    self.acc_lpf = a.map(T::to_acc);
+                    self.acc_lpf = map3(a, T::to_acc);
                 }
                 let lim = lim.get();
                 d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim
@@ -298,7 +298,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             (Some(_), None) => false,
         };
         let [l0, l1, l2] = self.lpf;
-        let [f0, f1, f2] = self.lpf.map(T::from_acc);
+        let [f0, f1, f2] = map3(self.lpf, T::from_acc);
         let [g0, g1, g2] = gyro;
         let (e0, e1, e2) = (g0.sub_s(f0), g1.sub_s(f1), g2.sub_s(f2));
         self.lpf = if within([e0, e1, e2], self.rate_jump) {
@@ -308,26 +308,26 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
                 T::acc_mul_coef(l2, e2, self.filter_k),
             ]
         } else {
-            gyro.map(T::to_acc)
+            map3(gyro, T::to_acc)
         };
         // A float low-pass fed a huge reading can overflow and stay NaN, or take minutes to
         // come back, which would keep the rest test false: beyond what a sensor reads
         // (4 g, 64 rad/s) it restarts from the reading instead.
         if !within(
-            self.lpf.map(T::from_acc),
+            map3(self.lpf, T::from_acc),
             const { Value::saturating_int(64) },
         ) {
-            self.lpf = gyro.map(T::to_acc);
+            self.lpf = map3(gyro, T::to_acc);
         }
         if !within(
-            self.acc_lpf.map(T::from_acc),
+            map3(self.acc_lpf, T::from_acc),
             const { Value::saturating_int(4) },
         ) {
             if let Some((a, _)) = accel {
-                self.acc_lpf = a.map(T::to_acc);
+                self.acc_lpf = map3(a, T::to_acc);
             }
         }
-        let slow = self.lpf.map(T::from_acc);
+        let slow = map3(self.lpf, T::from_acc);
         let dev = sub3(slow, self.bias());
         let lim = self.rest_rate.get();
         let [d0, d1, d2] = dev;
@@ -390,11 +390,11 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
     }
 
     fn bias(&self) -> [T; 3] {
-        self.bias.map(T::from_acc)
+        map3(self.bias, T::from_acc)
     }
 
     fn set_bias(&mut self, bias: [T; 3]) {
-        self.bias = bias.map(T::to_acc);
+        self.bias = map3(bias, T::to_acc);
         self.clamp();
     }
 
