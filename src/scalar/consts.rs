@@ -18,6 +18,7 @@
 
 use super::{Format, Scalar};
 use crate::qmath::mul::{mul_i16_i16_i32, mul_i32_i32_i64};
+use crate::qmath::shift::clz_u32;
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -301,7 +302,7 @@ impl<T: Scalar> Coef<T> {
             Format::F32 => Self::bits32((self.f32() * n as f32).to_bits()),
             Format::F64 => Self::bits64((self.f64() * n as f64).to_bits()),
             Format::Fixed { bits, .. } if bits <= 16 => {
-                let len = 32 - n.leading_zeros() as i32;
+                let len = 32 - clz_u32(n) as i32;
                 let (m, r) = if len <= 15 {
                     (n as i32, 0)
                 } else {
@@ -309,7 +310,7 @@ impl<T: Scalar> Coef<T> {
                     ((((n >> (r - 1)) + 1) >> 1) as i32, r) // ≤ 2^15
                 };
                 // |m| ≤ 2^15, |mant| < 2^15: the product fits i32.
-                Self::normalized_i32(m * self.mant, self.shift as i32 - r)
+                Self::product_i32(m * self.mant, self.shift as i32 - r)
             }
             // n < 2^32, |mant| < 2^31: the product fits i64.
             Format::Fixed { bits, .. } => {
@@ -328,13 +329,19 @@ impl<T: Scalar> Coef<T> {
         let mb = mant_bits(bits) as i32;
         let len = 64 - m.unsigned_abs().leading_zeros() as i32;
         let r = len - mb; // > 0: drop r bits; < 0: gain −r bits
-        let (m, shift) = if r > 0 {
-            // Rounded to nearest (ties up); a carry into bit mb is renormalized below.
-            let m = (m + (1i64 << (r - 1))) >> r;
-            (m, shift - r)
+        if r > 0 {
+            // Rounded to nearest (ties up).
+            Self::rounded((m + (1i64 << (r - 1))) >> r, shift - r, bits)
         } else {
-            (m << (-r), shift - r)
-        };
+            Self::rounded(m << (-r), shift - r, bits)
+        }
+    }
+
+    /// A mantissa of at most `mb + 1` bits (`mb` but for a rounding carry, renormalized
+    /// here) and its shift, to a coefficient (zero or saturated beyond the shift's range).
+    #[inline]
+    fn rounded(m: i64, shift: i32, bits: u32) -> Self {
+        let mb = mant_bits(bits) as i32;
         let (m, shift) = if m.unsigned_abs() >= (1u64 << mb) {
             (m >> 1, shift - 1)
         } else {
@@ -363,11 +370,33 @@ impl<T: Scalar> Coef<T> {
                 if bits <= 16 {
                     // |mant| < 2^15 each: the product fits i32 exactly.
                     let p = mul_i16_i16_i32(self.mant as i16, o.mant as i16);
-                    Self::normalized_i32(p, shift)
+                    Self::product_i32(p, shift)
                 } else {
-                    Self::normalized(mul_i32_i32_i64(self.mant, o.mant), shift, bits)
+                    let p = mul_i32_i32_i64(self.mant, o.mant);
+                    if p >= 1 << 61 {
+                        Self::rounded((p + (1 << 30)) >> 31, shift - 31, bits)
+                    } else if p >= 1 << 60 {
+                        Self::rounded((p + (1 << 29)) >> 30, shift - 30, bits)
+                    } else {
+                        Self::normalized(p, shift, bits)
+                    }
                 }
             }
+        }
+    }
+
+    /// [`Coef::normalized_i32`] of a product of two 15-bit mantissas. Two positive normalized
+    /// ones (every rate, step and tick count) have a product of 29 or 30 bits: one test gives
+    /// its length, and the rounding shifts are constants (the same bits, with no leading-zero
+    /// count). The 32-bit formats' products take the same short path in [`Coef::times`].
+    #[inline]
+    fn product_i32(p: i32, shift: i32) -> Self {
+        if p >= 1 << 29 {
+            Self::rounded_i32((p + (1 << 14)) >> 15, shift - 15)
+        } else if p >= 1 << 28 {
+            Self::rounded_i32((p + (1 << 13)) >> 14, shift - 14)
+        } else {
+            Self::normalized_i32(p, shift)
         }
     }
 
@@ -380,11 +409,16 @@ impl<T: Scalar> Coef<T> {
         // |p| < 2^30; keep 15 bits.
         let len = 32 - p.unsigned_abs().leading_zeros() as i32;
         let r = len - 15;
-        let (m, shift) = if r > 0 {
-            ((p + (1i32 << (r - 1))) >> r, shift - r)
+        if r > 0 {
+            Self::rounded_i32((p + (1i32 << (r - 1))) >> r, shift - r)
         } else {
-            (p << (-r), shift - r)
-        };
+            Self::rounded_i32(p << (-r), shift - r)
+        }
+    }
+
+    /// [`Coef::rounded`] for a 16-bit format, in 32-bit arithmetic only.
+    #[inline]
+    fn rounded_i32(m: i32, shift: i32) -> Self {
         let (m, shift) = if m.unsigned_abs() >= (1u32 << 15) {
             (m >> 1, shift - 1)
         } else {
@@ -481,16 +515,22 @@ impl<T: Scalar> Coef<T> {
                 if self.mant <= 0 {
                     return 0;
                 }
+                // In 32 bits: 0 < mant < 2^31 and shift ≥ 0, so a left shift is by at most 16
+                // and the rounded right shift's sum stays below 2^32.
                 let s = self.shift as i32 - 16;
-                let m = self.mant as u64;
-                let v = if s <= 0 {
-                    m.checked_shl((-s) as u32).unwrap_or(u64::MAX)
-                } else if s >= 64 {
-                    0
+                let m = self.mant as u32;
+                if s <= 0 {
+                    let k = (-s) as u32;
+                    if m > u32::MAX >> k {
+                        u32::MAX
+                    } else {
+                        m << k
+                    }
+                } else if s >= 32 {
+                    0 // m < 2^31 ≤ 2^(s−1): rounds to 0
                 } else {
-                    (m + (1u64 << (s - 1))) >> s
-                };
-                v.min(u32::MAX as u64) as u32
+                    (m + (1u32 << (s - 1))) >> s
+                }
             }
         }
     }
@@ -611,6 +651,94 @@ impl<T: Scalar> CountCoef<T> {
                 let v = acc >> self.shift.min(63);
                 let lim = 1i64 << (bits - 1);
                 T::from_raw(v.clamp(-lim, lim - 1))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::{I16F16, I6F10};
+
+    /// The rounded Q16.16 seconds of `mant · 2^−shift` in 64-bit arithmetic.
+    fn q16_reference(mant: i32, shift: u32) -> u32 {
+        if mant <= 0 {
+            return 0;
+        }
+        let s = shift as i32 - 16;
+        let m = mant as u64;
+        let v = if s <= 0 {
+            m.checked_shl((-s) as u32).unwrap_or(u64::MAX)
+        } else if s >= 64 {
+            0
+        } else {
+            (m + (1u64 << (s - 1))) >> s
+        };
+        v.min(u32::MAX as u64) as u32
+    }
+
+    fn lcg(s: &mut u64) -> u64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        *s >> 11
+    }
+
+    #[test]
+    fn products_and_seconds_match_the_general_forms() {
+        let mut seed = 7u64;
+        for _ in 0..200_000 {
+            let (r0, r1) = (lcg(&mut seed), lcg(&mut seed));
+            let (s0, s1) = ((r0 % 40) as u32, (r1 % 40) as u32);
+            // 16-bit format: mantissas of any length (normalized or not) and sign.
+            let (m0, m1) = ((r0 >> 8) as i16 as i32, (r1 >> 8) as i16 as i32);
+            let (m0, m1) = (m0.clamp(-32767, 32767), m1.clamp(-32767, 32767));
+            let (a, b) = (Coef::<I6F10>::raw(m0 as i64, s0), Coef::raw(m1 as i64, s1));
+            let want = Coef::<I6F10>::normalized_i32(m0 * m1, (s0 + s1) as i32);
+            assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
+            assert_eq!(a.to_q16(), q16_reference(m0, s0));
+            // 32-bit format.
+            let (m0, m1) = ((r0 >> 16) as i32, (r1 >> 16) as i32);
+            let (m0, m1) = (m0.max(-i32::MAX), m1.max(-i32::MAX));
+            let (a, b) = (Coef::<I16F16>::raw(m0 as i64, s0), Coef::raw(m1 as i64, s1));
+            let want = Coef::<I16F16>::normalized(m0 as i64 * m1 as i64, (s0 + s1) as i32, 32);
+            assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
+            assert_eq!(a.to_q16(), q16_reference(m0, s0));
+        }
+        // Normalized mantissas, where the short paths are taken.
+        for m0 in (1 << 14..1 << 15).step_by(7) {
+            for m1 in [1 << 14, 20000, 23171, 23172, (1 << 15) - 1] {
+                let (a, b) = (Coef::<I6F10>::raw(m0, 20), Coef::raw(m1, 3));
+                let want = Coef::<I6F10>::normalized_i32((m0 * m1) as i32, 23);
+                assert_eq!(a.times(b), want);
+            }
+        }
+        // Tick counts: the count's top 15 bits times the mantissa.
+        for _ in 0..100_000 {
+            let r = lcg(&mut seed);
+            let n = (r as u32) >> ((r >> 40) % 32);
+            let mant = if r & 1 == 0 {
+                (1 << 14) | ((r >> 1) & 0x3FFF) // normalized
+            } else {
+                ((r >> 1) & 0x7FFF).max(1)
+            };
+            let c = Coef::<I6F10>::raw(mant as i64, 10 + ((r >> 45) % 20) as u32);
+            let len = 32 - n.leading_zeros() as i32;
+            let (m, k) = if len <= 15 {
+                (n as i32, 0)
+            } else {
+                ((((n >> (len - 16)) + 1) >> 1) as i32, len - 15)
+            };
+            let want = Coef::<I6F10>::normalized_i32(m * c.mant, c.shift as i32 - k);
+            assert_eq!(c.mul_count(n), want, "{n} {c:?}");
+        }
+        for shift in [0, 1, 15, 16, 17, 31, 32, 33, 40, 62] {
+            for m in [1, 2, 3, 1 << 14, (1 << 15) - 1, 1 << 30, i32::MAX] {
+                assert_eq!(
+                    Coef::<I16F16>::raw(m as i64, shift).to_q16(),
+                    q16_reference(m, shift)
+                );
             }
         }
     }
