@@ -18,7 +18,7 @@
 
 use super::{Format, Scalar};
 use crate::qmath::mul::{mul_i16_i16_i32, mul_i32_i32_i64};
-use crate::qmath::shift::clz_u32;
+use crate::qmath::shift::{clz_u32, shr_i32};
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -168,13 +168,14 @@ impl<T: Scalar> Coef<T> {
     pub const ONE: Self = match T::FORMAT {
         Format::F32 => Self::bits32(1.0f32.to_bits()),
         Format::F64 => Self::bits64(1.0f64.to_bits()),
-        Format::Fixed { bits, .. } => Self::raw(1i64 << (mant_bits(bits) - 1), mant_bits(bits) - 1),
+        Format::Fixed { bits, .. } => Self::raw(1 << (mant_bits(bits) - 1), mant_bits(bits) - 1),
     };
 
-    /// A fixed-point coefficient (`|mant| < 2^31`).
-    const fn raw(mant: i64, shift: u32) -> Self {
+    /// A fixed-point coefficient.
+    #[inline(always)]
+    const fn raw(mant: i32, shift: u32) -> Self {
         Coef {
-            mant: mant as i32,
+            mant,
             shift,
             _t: PhantomData,
         }
@@ -240,7 +241,7 @@ impl<T: Scalar> Coef<T> {
                 if round(scaled).abs() >= limit {
                     return None;
                 }
-                Some(Self::raw(round(scaled) as i64, shift))
+                Some(Self::raw(round(scaled) as i32, shift))
             }
         }
     }
@@ -279,7 +280,7 @@ impl<T: Scalar> Coef<T> {
                     shift -= 1;
                     q = ((n << shift) + d / 2) / d;
                 }
-                Some(Self::raw(q as i64, shift))
+                Some(Self::raw(q as i32, shift))
             }
         }
     }
@@ -303,8 +304,10 @@ impl<T: Scalar> Coef<T> {
             Format::F64 => Self::bits64((self.f64() * n as f64).to_bits()),
             Format::Fixed { bits, .. } if bits <= 16 => {
                 let len = 32 - clz_u32(n) as i32;
+                // A short count is shifted up to 15 bits (exact): the product then takes
+                // the short path of `product_i32`.
                 let (m, r) = if len <= 15 {
-                    (n as i32, 0)
+                    ((n as i32) << (15 - len), len - 15)
                 } else {
                     let r = len - 15;
                     ((((n >> (r - 1)) + 1) >> 1) as i32, r) // ≤ 2^15
@@ -349,13 +352,13 @@ impl<T: Scalar> Coef<T> {
         };
         if shift < 0 {
             // Too large for the mantissa: saturate to the largest coefficient.
-            let max = (1i64 << mb) - 1;
+            let max = ((1i64 << mb) - 1) as i32;
             return Self::raw(if m < 0 { -max } else { max }, 0);
         }
         if shift > 126 {
             return Self::ZERO;
         }
-        Self::raw(m, shift as u32)
+        Self::raw(m as i32, shift as u32) // |m| < 2^mb ≤ 2^31
     }
 
     /// The product of two coefficients (a per-second coefficient times a time step): for
@@ -419,7 +422,7 @@ impl<T: Scalar> Coef<T> {
     /// [`Coef::rounded`] for a 16-bit format, in 32-bit arithmetic only.
     #[inline]
     fn rounded_i32(m: i32, shift: i32) -> Self {
-        let (m, shift) = if m.unsigned_abs() >= (1u32 << 15) {
+        let (m, shift) = if m >= 1 << 15 || m <= -(1 << 15) {
             (m >> 1, shift - 1)
         } else {
             (m, shift)
@@ -430,7 +433,7 @@ impl<T: Scalar> Coef<T> {
         if shift > 126 {
             return Self::ZERO;
         }
-        Self::raw(m as i64, shift as u32)
+        Self::raw(m, shift as u32)
     }
 
     /// Twice the coefficient (exact).
@@ -441,7 +444,7 @@ impl<T: Scalar> Coef<T> {
             Format::F64 => Self::bits64((2.0 * self.f64()).to_bits()),
             Format::Fixed { bits, .. } => {
                 if self.shift > 0 {
-                    Self::raw(self.mant as i64, self.shift - 1)
+                    Self::raw(self.mant, self.shift - 1)
                 } else {
                     Self::normalized(self.mant as i64 * 2, 0, bits)
                 }
@@ -457,8 +460,8 @@ impl<T: Scalar> Coef<T> {
             Format::F64 => Self::bits64(self.f64().min(1.0).to_bits()),
             Format::Fixed { bits, .. } => {
                 let mb = mant_bits(bits);
-                // mant · 2^−shift ≥ 1  ⇔  mant ≥ 2^shift (mant < 2^mb).
-                if self.shift < mb && self.mant as i64 >= (1i64 << self.shift) {
+                // mant · 2^−shift ≥ 1  ⇔  mant ≥ 2^shift  ⇔  mant >> shift ≥ 1 (mant < 2^mb).
+                if self.shift < mb && shr_i32(self.mant, self.shift) >= 1 {
                     Self::ONE
                 } else {
                     self
@@ -515,8 +518,7 @@ impl<T: Scalar> Coef<T> {
                 if self.mant <= 0 {
                     return 0;
                 }
-                // In 32 bits: 0 < mant < 2^31 and shift ≥ 0, so a left shift is by at most 16
-                // and the rounded right shift's sum stays below 2^32.
+                // In 32 bits: 0 < mant < 2^31 and shift ≥ 0, so a left shift is by at most 16.
                 let s = self.shift as i32 - 16;
                 let m = self.mant as u32;
                 if s <= 0 {
@@ -529,7 +531,9 @@ impl<T: Scalar> Coef<T> {
                 } else if s >= 32 {
                     0 // m < 2^31 ≤ 2^(s−1): rounds to 0
                 } else {
-                    (m + (1u32 << (s - 1))) >> s
+                    // floor((m + 2^(s−1)) / 2^s), formed as in `mul_coef` (m ≥ 0: the
+                    // arithmetic shift is the logical one; the sum is at most 2^31).
+                    (shr_i32(m as i32, s as u32 - 1) as u32 + 1) >> 1
                 }
             }
         }
@@ -694,23 +698,27 @@ mod tests {
             // 16-bit format: mantissas of any length (normalized or not) and sign.
             let (m0, m1) = ((r0 >> 8) as i16 as i32, (r1 >> 8) as i16 as i32);
             let (m0, m1) = (m0.clamp(-32767, 32767), m1.clamp(-32767, 32767));
-            let (a, b) = (Coef::<I6F10>::raw(m0 as i64, s0), Coef::raw(m1 as i64, s1));
+            let (a, b) = (Coef::<I6F10>::raw(m0, s0), Coef::raw(m1, s1));
             let want = Coef::<I6F10>::normalized_i32(m0 * m1, (s0 + s1) as i32);
             assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
+            let at_least_one = s0 < 15 && m0 as i64 >= 1i64 << s0;
+            assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
             // 32-bit format.
             let (m0, m1) = ((r0 >> 16) as i32, (r1 >> 16) as i32);
             let (m0, m1) = (m0.max(-i32::MAX), m1.max(-i32::MAX));
-            let (a, b) = (Coef::<I16F16>::raw(m0 as i64, s0), Coef::raw(m1 as i64, s1));
+            let (a, b) = (Coef::<I16F16>::raw(m0, s0), Coef::raw(m1, s1));
             let want = Coef::<I16F16>::normalized(m0 as i64 * m1 as i64, (s0 + s1) as i32, 32);
             assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
+            let at_least_one = s0 < 31 && m0 as i64 >= 1i64 << s0;
+            assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
         }
         // Normalized mantissas, where the short paths are taken.
         for m0 in (1 << 14..1 << 15).step_by(7) {
             for m1 in [1 << 14, 20000, 23171, 23172, (1 << 15) - 1] {
                 let (a, b) = (Coef::<I6F10>::raw(m0, 20), Coef::raw(m1, 3));
-                let want = Coef::<I6F10>::normalized_i32((m0 * m1) as i32, 23);
+                let want = Coef::<I6F10>::normalized_i32(m0 * m1, 23);
                 assert_eq!(a.times(b), want);
             }
         }
@@ -723,7 +731,7 @@ mod tests {
             } else {
                 ((r >> 1) & 0x7FFF).max(1)
             };
-            let c = Coef::<I6F10>::raw(mant as i64, 10 + ((r >> 45) % 20) as u32);
+            let c = Coef::<I6F10>::raw(mant as i32, 10 + ((r >> 45) % 20) as u32);
             let len = 32 - n.leading_zeros() as i32;
             let (m, k) = if len <= 15 {
                 (n as i32, 0)
@@ -736,7 +744,7 @@ mod tests {
         for shift in [0, 1, 15, 16, 17, 31, 32, 33, 40, 62] {
             for m in [1, 2, 3, 1 << 14, (1 << 15) - 1, 1 << 30, i32::MAX] {
                 assert_eq!(
-                    Coef::<I16F16>::raw(m as i64, shift).to_q16(),
+                    Coef::<I16F16>::raw(m, shift).to_q16(),
                     q16_reference(m, shift)
                 );
             }
