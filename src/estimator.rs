@@ -319,6 +319,13 @@ where
         if self.k.dt == dt.coef && self.k.dt_q16 != 0 {
             return;
         }
+        self.recompute(dt);
+    }
+
+    /// The coefficients of a new time step: a function of its own, so that the step's code
+    /// keeps its registers when the step does not change.
+    #[inline(never)]
+    fn recompute(&mut self, dt: TimeStep<T>) {
         let d = dt.coef;
         let w_acc = match self.weight {
             WeightCoef::Constant(w_acc) => w_acc,
