@@ -375,23 +375,30 @@ impl<T: Scalar> Coef<T> {
                     let p = mul_i16_i16_i32(self.mant as i16, o.mant as i16);
                     Self::product_i32(p, shift)
                 } else {
-                    let p = mul_i32_i32_i64(self.mant, o.mant);
-                    if p >= 1 << 61 {
-                        Self::rounded((p + (1 << 30)) >> 31, shift - 31, bits)
-                    } else if p >= 1 << 60 {
-                        Self::rounded((p + (1 << 29)) >> 30, shift - 30, bits)
-                    } else {
-                        Self::normalized(p, shift, bits)
-                    }
+                    Self::product(mul_i32_i32_i64(self.mant, o.mant), shift, bits)
                 }
             }
         }
     }
 
-    /// [`Coef::normalized_i32`] of a product of two 15-bit mantissas. Two positive normalized
-    /// ones (every rate, step and tick count) have a product of 29 or 30 bits: one test gives
-    /// its length, and the rounding shifts are constants (the same bits, with no leading-zero
-    /// count). The 32-bit formats' products take the same short path in [`Coef::times`].
+    /// [`Coef::normalized`] of a product of two 31-bit mantissas (32-bit formats). Two
+    /// positive normalized ones (every rate and step) have a product of 61 or 62 bits: one
+    /// test gives its length, and the rounding shifts are constants (the same bits, with no
+    /// leading-zero count).
+    #[inline]
+    fn product(p: i64, shift: i32, bits: u32) -> Self {
+        if p >= 1 << 61 {
+            Self::rounded((p + (1 << 30)) >> 31, shift - 31, bits)
+        } else if p >= 1 << 60 {
+            Self::rounded((p + (1 << 29)) >> 30, shift - 30, bits)
+        } else {
+            Self::normalized(p, shift, bits)
+        }
+    }
+
+    /// [`Coef::product`] for a 16-bit format: [`Coef::normalized_i32`] of a product of two
+    /// 15-bit mantissas, of 29 or 30 bits when both are positive and normalized (every rate,
+    /// step and tick count), in 32-bit arithmetic only.
     #[inline]
     fn product_i32(p: i32, shift: i32) -> Self {
         if p >= 1 << 29 {
@@ -714,12 +721,40 @@ mod tests {
             let at_least_one = s0 < 31 && m0 as i64 >= 1i64 << s0;
             assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
         }
-        // Normalized mantissas, where the short paths are taken.
+        // Normalized mantissas, where the short paths are taken; besides the general form,
+        // the result is checked against the exact product: a normalized mantissa within half
+        // its last unit, ties rounded up.
         for m0 in (1 << 14..1 << 15).step_by(7) {
-            for m1 in [1 << 14, 20000, 23171, 23172, (1 << 15) - 1] {
+            // The last one: a product just below 2^29, which rounds up to 2^15 (a carry).
+            for m1 in [
+                1 << 14,
+                20000,
+                23171,
+                23172,
+                (1 << 15) - 1,
+                ((1 << 29) - 1) / m0,
+            ] {
                 let (a, b) = (Coef::<I6F10>::raw(m0, 20), Coef::raw(m1, 3));
-                let want = Coef::<I6F10>::normalized_i32(m0 * m1, 23);
-                assert_eq!(a.times(b), want);
+                let c = a.times(b);
+                assert_eq!(c, Coef::<I6F10>::normalized_i32(m0 * m1, 23));
+                assert!((1 << 14..1 << 15).contains(&c.mant), "{c:?}");
+                let err = (m0 * m1) as f64 * pow2(-23) - c.to_f64();
+                let half = pow2(-(c.shift as i32) - 1);
+                assert!(err < half && err >= -half, "{m0} {m1}: {c:?}");
+            }
+        }
+        for m0 in (1 << 30..i32::MAX).step_by(9_999_991) {
+            for m1 in [1 << 30, 1_518_500_249, 1_518_500_250, i32::MAX] {
+                let (a, b) = (Coef::<I16F16>::raw(m0, 40), Coef::raw(m1, 20));
+                let c = a.times(b);
+                let exact = m0 as i64 * m1 as i64;
+                assert_eq!(c, Coef::<I16F16>::normalized(exact, 60, 32));
+                assert!((1 << 30..=i32::MAX).contains(&c.mant), "{c:?}");
+                // In units of the result's last place (exact in i128).
+                let scaled = (c.mant as i128) << (60 - c.shift);
+                let err = exact as i128 - scaled;
+                let half = 1i128 << (60 - c.shift - 1);
+                assert!(err < half && err >= -half, "{m0} {m1}: {c:?}");
             }
         }
         // Tick counts: the count's top 15 bits times the mantissa.
