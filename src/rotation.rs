@@ -44,7 +44,9 @@ impl<T: Scalar> Default for Rotation<T> {
 impl<T: Scalar> Mode<T> for Rotation<T> {
     #[inline]
     fn turns(&self) -> bool {
-        true
+        // A type with its own rotation kernel turns without a `Turn` (made here if its
+        // kernel declines).
+        !T::ROTATION_KERNEL
     }
     fn reset(&mut self, rest: [T; 3]) {
         self.unit.set(rest);
@@ -52,11 +54,49 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
     fn step(
         &mut self,
         rest: &mut [T; 3],
-        _: Option<[T; 3]>,
+        rates: Option<[T; 3]>,
         w: Option<&Turn<T>>,
         vote: Option<[T; 3]>,
         k: &StepCoefs<T>,
     ) -> bool {
+        if T::ROTATION_KERNEL
+            && T::rotation_kernel(
+                &mut self.unit.acc,
+                rest,
+                rates.as_ref(),
+                vote.as_ref(),
+                k.dt,
+                k.w_acc,
+            )
+        {
+            return false;
+        }
+        self.general_step(rest, rates, w, vote, k);
+        false
+    }
+}
+
+impl<T: Scalar> Rotation<T> {
+    /// The step on the [`Scalar`] operations: every type without a rotation kernel, and the
+    /// cases a kernel declines.
+    #[inline]
+    fn general_step(
+        &mut self,
+        rest: &mut [T; 3],
+        rates: Option<[T; 3]>,
+        w: Option<&Turn<T>>,
+        vote: Option<[T; 3]>,
+        k: &StepCoefs<T>,
+    ) {
+        let own_turn;
+        let w = match (w, rates) {
+            (Some(w), _) => Some(w),
+            (None, Some(rates)) => {
+                own_turn = Turn::new(rates, k.dt);
+                Some(&own_turn)
+            }
+            (None, None) => None,
+        };
         let r = *rest;
         // The gyro reading was rejected: Rgyro = Rest(n−1), with its guard bits (as in the
         // article's mode).
@@ -66,7 +106,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
                 acc = UnitAcc::correct(acc, a, r, k.w_acc);
             }
             *rest = self.unit.settle(acc, r);
-            return false;
+            return;
         };
         // `rest` is the accumulator rounded. The whole turn, Rgyro, then the
         // accelerometer's correction toward the vote from Rgyro: `wg·Rgyro + wa·Racc`, the
@@ -77,6 +117,169 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
             acc = UnitAcc::correct(acc, a, map3(acc, T::from_acc), k.w_acc);
         }
         *rest = self.unit.settle(acc, r);
-        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The 16-bit formats' rotation kernel against the general step and an f64 step.
+    use super::*;
+    use crate::scalar::Coef;
+    use fixed::types::{I3F13, I4F12, I6F10, I8F8};
+
+    /// A deterministic generator in `[-1, 1)`.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+        fn unit(&mut self) -> [f64; 3] {
+            loop {
+                let v = [self.next(), self.next(), self.next()];
+                let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                if n > 0.1 && n <= 1.0 {
+                    return v.map(|x| x / n);
+                }
+            }
+        }
+    }
+
+    fn coefs<T: Scalar>(dt: f64, w_acc: f64) -> StepCoefs<T> {
+        let d = Coef::from_f64(dt).unwrap();
+        StepCoefs {
+            dt: d,
+            two_dt: d.double(),
+            dt_q16: d.to_q16(),
+            w_acc: Coef::from_f64(w_acc).unwrap(),
+        }
+    }
+
+    /// One step of `Rotation<T>` from `rest`; `general` forces the general step, otherwise
+    /// the kernel must take it.
+    fn one_step<T: Scalar>(
+        rest: [f64; 3],
+        rates: [f64; 3],
+        vote: Option<[f64; 3]>,
+        k: &StepCoefs<T>,
+        general: bool,
+    ) -> [f64; 3] {
+        let q = |v: [f64; 3]| v.map(T::from_f64);
+        let mut mode = Rotation::<T>::new();
+        let mut r = q(rest);
+        mode.reset(r);
+        let (rates, vote) = (q(rates), vote.map(q));
+        if general {
+            let turn = Turn::new(rates, k.dt);
+            mode.general_step(&mut r, Some(rates), Some(&turn), vote, k);
+        } else {
+            let took = T::rotation_kernel(
+                &mut mode.unit.acc,
+                &mut r,
+                Some(&rates),
+                vote.as_ref(),
+                k.dt,
+                k.w_acc,
+            );
+            assert!(took, "the kernel declined a step inside its bounds");
+        }
+        r.map(T::to_f64)
+    }
+
+    fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+        (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
+    }
+
+    /// On 20,000 random steps (rates to the format's range or 0.3 rad per step, 50 Hz to
+    /// 2 kHz, with and without a vote) the kernel is within 3 LSB of the general step, and on average no farther
+    /// from the f64 step of the same rounded inputs.
+    fn matches_general<T: Scalar>(seed: u64, lsb: f64, max_rate: f64) {
+        let mut rng = Rng(seed);
+        let (mut err_kernel, mut err_general, mut worst) = (0.0, 0.0, 0.0f64);
+        for i in 0..20_000 {
+            let rest = rng.unit();
+            let hz = [50.0, 100.0, 200.0, 400.0, 1000.0, 2000.0][i % 6];
+            let dt = 1.0 / hz;
+            // Up to the format's range or a turn of 0.3 rad per step.
+            let rate = f64::min(max_rate, 0.3 / dt);
+            let rates = [rng.next(), rng.next(), rng.next()].map(|x| x * rate);
+            let vote = (i % 3 != 0).then(|| rng.unit());
+            let w_acc = dt / [0.1, 0.5, 2.0][i % 3];
+            let k = coefs::<T>(dt, w_acc);
+            let kernel = one_step::<T>(rest, rates, vote, &k, false);
+            let general = one_step::<T>(rest, rates, vote, &k, true);
+            // The f64 step from the same rounded inputs and coefficients.
+            let round = |v: [f64; 3]| v.map(|x| T::from_f64(x).to_f64());
+            let exact = one_step::<f64>(
+                round(rest),
+                round(rates),
+                vote.map(round),
+                &coefs::<f64>(k.dt.to_f64(), k.w_acc.to_f64()),
+                true,
+            );
+            worst = worst.max(dist(kernel, general));
+            err_kernel += dist(kernel, exact);
+            err_general += dist(general, exact);
+        }
+        assert!(worst <= 3.0 * lsb, "kernel vs general: {} LSB", worst / lsb);
+        assert!(
+            err_kernel <= err_general,
+            "mean error vs f64: kernel {} LSB, general {} LSB",
+            err_kernel / 20_000.0 / lsb,
+            err_general / 20_000.0 / lsb
+        );
+    }
+
+    #[test]
+    fn kernel_matches_the_general_step() {
+        matches_general::<I8F8>(1, I8F8::DELTA.to_num(), I8F8::MAX.to_num());
+        matches_general::<I6F10>(2, I6F10::DELTA.to_num(), I6F10::MAX.to_num());
+        matches_general::<I4F12>(3, I4F12::DELTA.to_num(), I4F12::MAX.to_num());
+        matches_general::<I3F13>(4, I3F13::DELTA.to_num(), I3F13::MAX.to_num());
+    }
+
+    /// Any bits, any coefficient: the kernel never overflows (the tests run with overflow
+    /// checks) and either declines, changing nothing, or leaves a unit accumulator.
+    fn total<T: Scalar<Acc = i32>>(seed: u64, lsb: f64) {
+        let mut rng = Rng(seed);
+        let mut taken = 0;
+        for i in 0..50_000 {
+            let raw = |rng: &mut Rng| T::from_raw((rng.next() * 32768.0).floor() as i64);
+            let rates = [raw(&mut rng), raw(&mut rng), raw(&mut rng)];
+            let vote = [raw(&mut rng), raw(&mut rng), raw(&mut rng)];
+            let mut acc = match i % 3 {
+                // Unit, or near it, or any bits.
+                0 => rng.unit().map(|x| T::to_acc(T::from_f64(x))),
+                1 => rng.unit().map(|x| T::to_acc(T::from_f64(1.2 * x))),
+                _ => [0; 3].map(|_: i32| (rng.next() * 2147483648.0) as i32),
+            };
+            let dt = Coef::<T>::from_f64(10f64.powf(-5.0 + 6.0 * (rng.next() + 1.0) / 2.0));
+            let w = Coef::<T>::from_f64((rng.next() + 1.0) / 2.0);
+            let (Some(dt), Some(w)) = (dt, w) else {
+                continue;
+            };
+            let before = acc;
+            let mut rest = [T::ZERO; 3];
+            let vote = (i % 2 == 0).then_some(&vote);
+            if T::rotation_kernel(&mut acc, &mut rest, Some(&rates), vote, dt, w) {
+                taken += 1;
+                let now = acc.map(|c| c as f64 / (1u64 << 16) as f64 * lsb);
+                let len = (now[0] * now[0] + now[1] * now[1] + now[2] * now[2]).sqrt();
+                assert!((len - 1.0).abs() < 0.01, "length {len} after {before:?}");
+            } else {
+                assert_eq!(acc, before);
+            }
+        }
+        assert!(taken > 5_000, "the kernel took {taken} of 50,000 steps");
+    }
+
+    #[test]
+    fn kernel_is_total() {
+        total::<I8F8>(5, I8F8::DELTA.to_num());
+        total::<I6F10>(6, I6F10::DELTA.to_num());
+        total::<I4F12>(7, I4F12::DELTA.to_num());
+        total::<I3F13>(8, I3F13::DELTA.to_num());
     }
 }

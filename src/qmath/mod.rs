@@ -125,6 +125,7 @@ macro_rules! dispatch_i16 {
 
 // The kernels, one file each (declared after the dispatch macros, which they use).
 mod atan2;
+pub(crate) mod rotation16;
 mod rsqrt;
 mod sincos;
 mod sqrt;

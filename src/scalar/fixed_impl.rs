@@ -209,6 +209,30 @@ macro_rules! fixed_scalar {
                 // overflow from e's high and low halves (|e| ≤ 2^(F+BITS−1)).
                 a.saturating_sub(wide_mul_shift(e, x.to_bits(), F::U32 + 1))
             }
+            const ROTATION_KERNEL: bool = <$bits as RotationKernel>::HAS;
+            #[inline(always)]
+            fn rotation_kernel(
+                acc: &mut [Self::Acc; 3],
+                rest: &mut [Self; 3],
+                rates: Option<&[Self; 3]>,
+                vote: Option<&[Self; 3]>,
+                dt: Coef<Self>,
+                w_acc: Coef<Self>,
+            ) -> bool {
+                let bits = |v: &[Self; 3]| [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+                let mut r = bits(rest);
+                let done = <$bits as RotationKernel>::step(
+                    acc,
+                    &mut r,
+                    rates.map(bits).as_ref(),
+                    vote.map(bits).as_ref(),
+                    (dt.mant, dt.shift),
+                    (w_acc.mant, w_acc.shift),
+                    F::U32,
+                );
+                *rest = map3(r, Self::from_bits);
+                done
+            }
             #[inline(always)]
             fn from_acc(a: Self::Acc) -> Self {
                 // `(a + 2^(BITS−1)) >> BITS` saturated, as the high half plus the rounding
@@ -299,6 +323,60 @@ impl WideMulShift for i64 {
 #[inline]
 fn wide_mul_shift<W: WideMulShift>(e: W, x: W::Narrow, s: u32) -> W {
     e.wide_mul_shift(x, s)
+}
+
+/// The rotation step on raw bits, for the backing integers that have a kernel for it
+/// ([`crate::qmath::rotation16`]).
+trait RotationKernel: Sized {
+    type Wide;
+    const HAS: bool;
+    fn step(
+        acc: &mut [Self::Wide; 3],
+        rest: &mut [Self; 3],
+        rates: Option<&[Self; 3]>,
+        vote: Option<&[Self; 3]>,
+        dt: (i32, u32),
+        w: (i32, u32),
+        frac: u32,
+    ) -> bool;
+}
+impl RotationKernel for i16 {
+    type Wide = i32;
+    const HAS: bool = true;
+    #[inline(always)]
+    fn step(
+        acc: &mut [i32; 3],
+        rest: &mut [i16; 3],
+        rates: Option<&[i16; 3]>,
+        vote: Option<&[i16; 3]>,
+        dt: (i32, u32),
+        w: (i32, u32),
+        frac: u32,
+    ) -> bool {
+        use crate::qmath::rotation16::{rotation_step_i16, RawCoef};
+        // 16-bit mantissas: |mant| < 2^15.
+        let raw = |(mant, shift): (i32, u32)| RawCoef {
+            mant: mant as i16,
+            shift,
+        };
+        rotation_step_i16(acc, rest, rates, vote, raw(dt), raw(w), frac)
+    }
+}
+impl RotationKernel for i32 {
+    type Wide = i64;
+    const HAS: bool = false;
+    #[inline(always)]
+    fn step(
+        _: &mut [i64; 3],
+        _: &mut [i32; 3],
+        _: Option<&[i32; 3]>,
+        _: Option<&[i32; 3]>,
+        _: (i32, u32),
+        _: (i32, u32),
+        _: u32,
+    ) -> bool {
+        false
+    }
 }
 
 /// Integer bounds for saturation.

@@ -145,4 +145,27 @@ pub trait Scalar:
     /// One Newton step of a component toward unit length: `a − x·e/2`, with `x` the rounded
     /// component and `e` from [`Scalar::len_err`], in the accumulator's precision.
     fn newton(a: Self::Acc, x: Self, e: Self::Acc) -> Self::Acc;
+
+    /// Whether the type has [`Scalar::rotation_kernel`] (the 16-bit Q formats).
+    #[doc(hidden)]
+    const ROTATION_KERNEL: bool = false;
+    /// The rotation mode's step in the format's own integer arithmetic, for types that have
+    /// a kernel for it (the 16-bit Q formats): the accumulator `acc` turned by `rates`
+    /// (rad/s) over `dt`, corrected toward the unit vector `vote` by `w_acc` and brought back
+    /// to unit length, and `rest` set to it rounded. Returns `false`, changing nothing, where
+    /// the general step applies (every other type, and states or coefficients outside the
+    /// kernel's bounds).
+    #[doc(hidden)]
+    #[inline(always)]
+    fn rotation_kernel(
+        acc: &mut [Self::Acc; 3],
+        rest: &mut [Self; 3],
+        rates: Option<&[Self; 3]>,
+        vote: Option<&[Self; 3]>,
+        dt: Coef<Self>,
+        w_acc: Coef<Self>,
+    ) -> bool {
+        let _ = (acc, rest, rates, vote, dt, w_acc);
+        false
+    }
 }
