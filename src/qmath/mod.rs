@@ -22,7 +22,8 @@
 //! product without 64-bit arithmetic, a rounded Q-format product), with inline-asm kernels
 //! on AVR, are in [`mul`].
 //!
-//! One file per kernel: `atan2.rs`, `sincos.rs`, `sqrt.rs`, `rsqrt.rs`; this module keeps the
+//! One file per kernel: `atan2.rs`, `sincos.rs`, `sqrt.rs`, `rsqrt.rs`, and `rotation16.rs` (the
+//! rotation mode's step for the 16-bit formats, in raw bits); this module keeps the
 //! shared table, the `frac` dispatch and the multiply and shift helpers, and re-exports the
 //! kernels, so every path is `inclino::qmath::NAME`.
 //!
