@@ -112,7 +112,8 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
         return i16::MAX;
     }
     let xu = x as u16;
-    let lz = crate::qmath::shift::clz_u16(xu); // >= 1
+    // >= 1; x is usually a sum of squares near one, [2^(FRAC−2), 2^(FRAC+2)).
+    let lz = crate::qmath::shift::clz_u16_near(xu, FRAC.saturating_sub(2));
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 };
     let m = ((xu << s) as u32) & 0xFFFF; // [2^14, 2^16), m = M 2^-14 in [1, 4)
     let y = rsqrt_newton16(m, rsqrt_seed(m));

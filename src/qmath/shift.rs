@@ -84,6 +84,44 @@ pub(crate) fn clz_u32(x: u32) -> u32 {
     }
 }
 
+/// [`clz_u16`] for a value whose top set bit usually lies in bits `lo..lo + 4` (a vector of
+/// length near one, a sum of its squares): two tests there on the 32-bit chips without CLZ
+/// (Cortex-M0: 4 % of a 16-bit rotation step; on AVR it measured no faster and larger), the
+/// full search otherwise. The same count for every `x`.
+#[inline(always)]
+pub(crate) fn clz_u16_near(x: u16, lo: u32) -> u32 {
+    if NO_CLZ && cfg!(not(target_arch = "avr")) && lo < 16 {
+        let t = x >> lo;
+        if t != 0 && t < 16 {
+            return 16 - lo - bit_length4(t as u32);
+        }
+    }
+    clz_u16(x)
+}
+
+/// [`clz_u32`], with the signature of [`clz_u16_near`]: the hint is not used (on the
+/// Cortex-M0 the 32-bit formats' step measured slower with it).
+#[inline(always)]
+pub(crate) fn clz_u32_near(x: u32, _lo: u32) -> u32 {
+    clz_u32(x)
+}
+
+/// The bit length of `t` in `1..16`: two tests.
+#[inline(always)]
+fn bit_length4(t: u32) -> u32 {
+    if t >= 4 {
+        if t >= 8 {
+            4
+        } else {
+            3
+        }
+    } else if t >= 2 {
+        2
+    } else {
+        1
+    }
+}
+
 /// [`clz_u32`] from the two halves' binary searches.
 #[inline(always)]
 fn clz_u32_search(x: u32) -> u32 {
@@ -128,6 +166,9 @@ mod tests {
         for x in 0..=u16::MAX {
             assert_eq!(clz_u16_search(x), x.leading_zeros());
             assert_eq!(clz_u16(x), x.leading_zeros());
+            for lo in [0, 6, 8, 11, 12, 15, 16, 20] {
+                assert_eq!(clz_u16_near(x, lo), x.leading_zeros());
+            }
             for hi in [0u32, 1, 0x80, 0x8000, 0xFFFF] {
                 let w = (hi << 16) | x as u32;
                 assert_eq!(clz_u32_search(w), w.leading_zeros());

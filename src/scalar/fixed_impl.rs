@@ -115,8 +115,9 @@ macro_rules! fixed_scalar {
                     return None;
                 }
                 // Shift so the largest component lies in [0.5, 1): exact when
-                // shifting left; a right shift drops bits far below the largest one.
-                let shift = scale_shift($clz(m) as i32, <$bits>::BITS, F::U32);
+                // shifting left; a right shift drops bits far below the largest one. (The
+                // largest component of a reading near 1 g is in [1/4, 4).)
+                let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
                 let s = map3(b, |x| shl_signed::<$wide>(x as $wide, shift) as $bits);
                 // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
@@ -137,7 +138,7 @@ macro_rules! fixed_scalar {
                 if m == 0 {
                     return None;
                 }
-                let shift = scale_shift($clz(m) as i32, <$bits>::BITS, F::U32);
+                let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
                 let (a, b) = (
                     shl_signed::<$wide>(a as $wide, shift) as $bits,
@@ -402,7 +403,7 @@ fixed_scalar!(
     i64,
     crate::qmath::mul::mul_i32_i32_i64,
     crate::qmath::shift::shr_i64,
-    crate::qmath::shift::clz_u32,
+    crate::qmath::shift::clz_u32_near,
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
@@ -417,7 +418,7 @@ fixed_scalar!(
     i32,
     crate::qmath::mul::mul_i16_i16_i32,
     crate::qmath::shift::shr_i32,
-    crate::qmath::shift::clz_u16,
+    crate::qmath::shift::clz_u16_near,
     crate::qmath::atan2_i16,
     crate::qmath::sin_cos_i16,
     crate::qmath::sqrt_i16,
