@@ -59,6 +59,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         vote: Option<[T; 3]>,
         k: &StepCoefs<T>,
     ) -> bool {
+        // The 16-bit formats' kernel takes every step (the general step is not linked there).
         if T::ROTATION_KERNEL
             && T::rotation_kernel(
                 &mut self.unit.acc,
@@ -77,8 +78,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
 }
 
 impl<T: Scalar> Rotation<T> {
-    /// The step on the [`Scalar`] operations: every type without a rotation kernel, and the
-    /// cases a kernel declines.
+    /// The step on the [`Scalar`] operations: every type without a rotation kernel.
     #[inline]
     fn general_step(
         &mut self,
@@ -241,10 +241,9 @@ mod tests {
     }
 
     /// Any bits, any coefficient: the kernel never overflows (the tests run with overflow
-    /// checks) and either declines, changing nothing, or leaves a unit accumulator.
+    /// checks), takes every step and leaves a unit accumulator.
     fn total<T: Scalar<Acc = i32>>(seed: u64, lsb: f64) {
         let mut rng = Rng(seed);
-        let mut taken = 0;
         for i in 0..50_000 {
             let raw = |rng: &mut Rng| T::from_raw((rng.next() * 32768.0).floor() as i64);
             let rates = [raw(&mut rng), raw(&mut rng), raw(&mut rng)];
@@ -255,24 +254,68 @@ mod tests {
                 1 => rng.unit().map(|x| T::to_acc(T::from_f64(1.2 * x))),
                 _ => [0; 3].map(|_: i32| (rng.next() * 2147483648.0) as i32),
             };
+            // T from 10 µs to 1 s, and beyond (hand-made coefficients); w in [0, 1.5).
             let dt = Coef::<T>::from_f64(10f64.powf(-5.0 + 6.0 * (rng.next() + 1.0) / 2.0));
-            let w = Coef::<T>::from_f64((rng.next() + 1.0) / 2.0);
+            let w = Coef::<T>::from_f64(0.75 * (rng.next() + 1.0));
             let (Some(dt), Some(w)) = (dt, w) else {
                 continue;
             };
-            let before = acc;
-            let mut rest = [T::ZERO; 3];
+            let mut rest = rng.unit().map(T::from_f64);
             let vote = (i % 2 == 0).then_some(&vote);
-            if T::rotation_kernel(&mut acc, &mut rest, Some(&rates), vote, dt, w) {
-                taken += 1;
-                let now = acc.map(|c| c as f64 / (1u64 << 16) as f64 * lsb);
-                let len = (now[0] * now[0] + now[1] * now[1] + now[2] * now[2]).sqrt();
-                assert!((len - 1.0).abs() < 0.01, "length {len} after {before:?}");
-            } else {
-                assert_eq!(acc, before);
-            }
+            assert!(T::rotation_kernel(
+                &mut acc,
+                &mut rest,
+                Some(&rates),
+                vote,
+                dt,
+                w
+            ));
+            let now = acc.map(|c| c as f64 / (1u64 << 16) as f64 * lsb);
+            let len = (now[0] * now[0] + now[1] * now[1] + now[2] * now[2]).sqrt();
+            assert!((len - 1.0).abs() < 0.01, "length {len}");
         }
-        assert!(taken > 5_000, "the kernel took {taken} of 50,000 steps");
+    }
+
+    /// A slow sample rate (T from 1/8 s to 1 s, turned in sub-steps): the kernel is within
+    /// 2 LSB of the exact rotation, or closer to it than the general step.
+    fn slow_rates<T: Scalar>(seed: u64, lsb: f64) {
+        let mut rng = Rng(seed);
+        for i in 0..5_000 {
+            let rest = rng.unit();
+            let dt = [0.125, 0.2, 0.5, 1.0][i % 4];
+            // Up to 0.5 rad per step, as the format holds.
+            let rates = [rng.next(), rng.next(), rng.next()].map(|x| x * 0.3 / dt);
+            let k = coefs::<T>(dt, 0.1);
+            let kernel = one_step::<T>(rest, rates, None, &k, false);
+            let general = one_step::<T>(rest, rates, None, &k, true);
+            // The exact turn of the rounded inputs: `R` rotated by −ω·T (Rodrigues).
+            let round = |v: [f64; 3]| v.map(|x| T::from_f64(x).to_f64());
+            let (r, w) = (round(rest), round(rates).map(|x| -x * k.dt.to_f64()));
+            let angle = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+            let u = w.map(|x| x / angle);
+            let (c, s) = (angle.cos(), angle.sin());
+            let dot = u[0] * r[0] + u[1] * r[1] + u[2] * r[2];
+            let cr = [
+                u[1] * r[2] - u[2] * r[1],
+                u[2] * r[0] - u[0] * r[2],
+                u[0] * r[1] - u[1] * r[0],
+            ];
+            let n = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            let exact: [f64; 3] = core::array::from_fn(|j| {
+                (r[j] * c + cr[j] * s + u[j] * dot * (1.0 - c)) / n.sqrt()
+            });
+            let (ek, eg) = (dist(kernel, exact), dist(general, exact));
+            assert!(
+                ek <= 2.0 * lsb || ek <= eg,
+                "kernel {ek}, general {eg} ({dt} s)"
+            );
+        }
+    }
+
+    #[test]
+    fn kernel_turns_slow_rates_in_sub_steps() {
+        slow_rates::<I6F10>(9, I6F10::DELTA.to_num());
+        slow_rates::<I3F13>(10, I3F13::DELTA.to_num());
     }
 
     #[test]

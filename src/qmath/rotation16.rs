@@ -22,15 +22,24 @@ pub(crate) struct RawCoef {
     pub(crate) shift: u32,
 }
 
-/// One rotation step on the raw accumulator `acc` (Q(F+16), components within ±1.22):
-/// `c ← c + c×d + ½(c×d)×d` with `d = ω·T` (`rates` in QF, rad/s; skipped when `None`), then
-/// `c ← c + w·(vote − c)` (`vote` a unit vector in QF; skipped when `None`), then Newton
-/// steps `c ← c − c·(|c|² − 1)/2` until the length error is below `2^−(F/2+1)` (as the general
-/// step), and `rest` = `c` rounded to QF. Returns `false`, changing nothing, when the state or
-/// a coefficient is outside the bounds that keep every step clear of overflow: `T ≥ 1/8 s`,
-/// `w ≥ 1` (or `w ≥ 2^(12−F)`), a component beyond ±1.22 before or after the turn, a vote
-/// beyond unit length, or a length error beyond 1/2.
+/// One rotation step on the raw accumulator `acc` (Q(F+16)): `c ← c + c×d + ½(c×d)×d` with
+/// `d = ω·T` (`rates` in QF, rad/s; skipped when `None`), then `c ← c + w·(vote − c)`
+/// (`vote` in QF; skipped when `None`), then Newton steps `c ← c − c·(|c|² − 1)/2` until the
+/// length error is below `2^−(F/2+1)` (as the general step), and `rest` = `c` rounded to QF.
+///
+/// Total: every bound the arithmetic needs is checked, and where one does not hold the step
+/// is brought within it, never declined:
+/// - a step `T ≥ 1/8 s` turns in `2^k` equal sub-steps below 1/8 s (at most 16 within
+///   [`TimeStep`](crate::TimeStep)'s 1 s; hand-made coefficients beyond 1 s turn as by one
+///   to two seconds);
+/// - a state beyond ±1.22 (a huge turn, a length error beyond 1/2) is normalized exactly by
+///   `normalize` (the format's [`Scalar::normalize3`](crate::Scalar::normalize3)); a zero
+///   vector keeps `rest`, the previous estimate;
+/// - a vote beyond unit length is normalized by it too (a zero one is not used);
+/// - a weight `w ≥ 1` sets `c` to the vote (`Rest = Racc`), one below zero is read as zero,
+///   and a step `T ≤ 0` does not turn (both only with hand-made coefficients).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn rotation_step_i16(
     acc: &mut [i32; 3],
     rest: &mut [i16; 3],
@@ -39,8 +48,9 @@ pub(crate) fn rotation_step_i16(
     dt: RawCoef,
     w: RawCoef,
     frac: u32,
-) -> bool {
-    dispatch_i16!(step, frac, acc, rest, rates, vote, dt, w)
+    normalize: impl Fn([i16; 3]) -> Option<[i16; 3]>,
+) {
+    dispatch_i16!(step, frac, acc, rest, rates, vote, dt, w, normalize)
 }
 
 /// `|c| ≤ 1.22` in units of `2^−G`, G = F + 16: the largest component a state may have for
@@ -57,46 +67,87 @@ fn step<const F: u32>(
     vote: Option<&[i16; 3]>,
     dt: RawCoef,
     w: RawCoef,
-) -> bool {
+    normalize: impl Fn([i16; 3]) -> Option<[i16; 3]>,
+) {
+    let prev = *rest;
+    let renorm = |c: [i32; 3]| renormalized(c, prev, &normalize);
     let mut c = *acc;
     if !inside::<F>(&c) {
-        return false;
+        c = renorm(c);
     }
-    if let Some(rates) = rates {
-        // T = m·2^−s < 2^(15−s): s ≥ 18 keeps T below 1/8 s, the bound of the turn's terms.
-        if dt.shift < 18 || dt.mant < 0 {
-            return false;
-        }
-        c = turn::<F>(c, rates, dt);
-        if !inside::<F>(&c) {
-            return false;
+    if let (Some(rates), true) = (rates, dt.mant > 0) {
+        // T = m·2^−s < 2^(15−s): s ≥ 18 keeps T below 1/8 s, the bound of the turn's terms;
+        // a longer step turns in 2^(18−s) sub-steps of s = 18 (s ≥ 14 within 1 s).
+        let (n, sub) = if dt.shift >= 18 {
+            (1, dt)
+        } else {
+            let k = 18 - dt.shift.max(14);
+            (
+                1u32 << k,
+                RawCoef {
+                    mant: dt.mant,
+                    shift: 18,
+                },
+            )
+        };
+        for _ in 0..n {
+            c = turn::<F>(c, rates, sub);
+            if !inside::<F>(&c) {
+                c = renorm(c);
+            }
         }
     }
-    if let Some(a) = vote {
-        // w < 1 (s ≥ 15) keeps `c` between the state and the vote. The vote is a unit
-        // vector (within two LSB of one, so that its Q13 difference from `c` fits i16).
+    if let (Some(a), true) = (vote, w.mant > 0) {
+        // The vote as a unit vector (within two LSB of one, so that its Q13 difference from
+        // `c` fits i16).
         let unit = (1u16 << F) + 2;
         let a_ok = a[0].unsigned_abs() <= unit
             && a[1].unsigned_abs() <= unit
             && a[2].unsigned_abs() <= unit;
-        if w.shift < 15 || w.mant < 0 || !a_ok {
-            return false;
+        let a = if a_ok { Some(*a) } else { normalize(*a) };
+        if let Some(a) = a {
+            // w < 1 (s ≥ 15) keeps `c` between the state and the vote.
+            c = if w.shift < 15 {
+                to_acc(a)
+            } else {
+                correct::<F>(c, &a, w)
+            };
         }
-        c = correct::<F>(c, a, w);
     }
-    match settle::<F>(c) {
-        Some(c) => {
-            *acc = c;
-            // Rest: c rounded to QF (|c| < 1.6: no saturation).
-            *rest = [
-                rnd::<16>(c[0]) as i16,
-                rnd::<16>(c[1]) as i16,
-                rnd::<16>(c[2]) as i16,
-            ];
-            true
-        }
-        None => false,
-    }
+    c = match settle::<F>(c) {
+        Some(c) => c,
+        None => renorm(c),
+    };
+    *acc = c;
+    // Rest: c rounded to QF (|c| < 1.6: no saturation).
+    *rest = [
+        rnd::<16>(c[0]) as i16,
+        rnd::<16>(c[1]) as i16,
+        rnd::<16>(c[2]) as i16,
+    ];
+}
+
+/// The exact normalization of `c` rounded to the format (saturated), or `prev` for a zero
+/// vector: rare (a huge turn, a state off unit length), so out of line.
+#[cold]
+#[inline(never)]
+fn renormalized(
+    c: [i32; 3],
+    prev: [i16; 3],
+    normalize: &impl Fn([i16; 3]) -> Option<[i16; 3]>,
+) -> [i32; 3] {
+    let round = |x: i32| sat16(((x >> 15) + 1) >> 1); // any bits: no overflow
+    to_acc(normalize([round(c[0]), round(c[1]), round(c[2])]).unwrap_or(prev))
+}
+
+/// A QF vector as an accumulator.
+#[inline(always)]
+fn to_acc(v: [i16; 3]) -> [i32; 3] {
+    [
+        (v[0] as i32) << 16,
+        (v[1] as i32) << 16,
+        (v[2] as i32) << 16,
+    ]
 }
 
 /// Every component within ±1.22 ([`unit_range`]).

@@ -109,8 +109,18 @@ macro_rules! fixed_scalar {
                 Self::from_bits($sqrt(self.to_bits(), F::U32))
             }
             fn normalize3(v: [Self; 3]) -> Option<([Self; 3], Self)> {
-                let b = map3(v, |x| x.to_bits());
-                let m = b[0].unsigned_abs() | b[1].unsigned_abs() | b[2].unsigned_abs();
+                // Written out, without closures (at opt-level "z" on AVR a closure per
+                // component stays a call).
+                #[inline(always)]
+                fn scaled(x: $bits, shift: i32) -> $bits {
+                    shl_signed::<$wide>(x as $wide, shift) as $bits
+                }
+                #[inline(always)]
+                fn times_r(x: $bits, r: $bits, f: u32) -> $bits {
+                    sat::<$bits, $wide>(($mul(x, r) + (1 << (f - 1))) >> f)
+                }
+                let [b0, b1, b2] = [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+                let m = b0.unsigned_abs() | b1.unsigned_abs() | b2.unsigned_abs();
                 if m == 0 {
                     return None;
                 }
@@ -119,18 +129,22 @@ macro_rules! fixed_scalar {
                 // largest component of a reading near 1 g is in [1/4, 4).)
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
-                let s = map3(b, |x| shl_signed::<$wide>(x as $wide, shift) as $bits);
+                let (s0, s1, s2) = (scaled(b0, shift), scaled(b1, shift), scaled(b2, shift));
                 // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
                 // inside the narrow type (F <= BITS − 3).
-                let sum = ($mul(s[0], s[0]) + $mul(s[1], s[1]) + $mul(s[2], s[2])) >> F::U32;
+                let sum = ($mul(s0, s0) + $mul(s1, s1) + $mul(s2, s2)) >> F::U32;
                 let sum = sum as $bits;
                 let r = $rsqrt(sum, F::U32); // in (0.57, 2]·2^F
-                let half = 1 << (F::U32 - 1);
-                let unit = map3(s, |x| sat::<$bits, $wide>(($mul(x, r) + half) >> F::U32));
+                let f = F::U32;
+                let unit = [
+                    Self::from_bits(times_r(s0, r, f)),
+                    Self::from_bits(times_r(s1, r, f)),
+                    Self::from_bits(times_r(s2, r, f)),
+                ];
                 // |v| = sum · rsqrt(sum), scaled back: no second root.
-                let norm = ($mul(sum, r) + half) >> F::U32;
+                let norm = ($mul(sum, r) + (1 << (f - 1))) >> f;
                 let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
-                Some((map3(unit, Self::from_bits), Self::from_bits(norm)))
+                Some((unit, Self::from_bits(norm)))
             }
             fn normalize2(a: Self, b: Self) -> Option<(Self, Self)> {
                 let (a, b) = (a.to_bits(), b.to_bits());
@@ -230,6 +244,7 @@ macro_rules! fixed_scalar {
                     (dt.mant, dt.shift),
                     (w_acc.mant, w_acc.shift),
                     F::U32,
+                    |v| Self::normalize3(map3(v, Self::from_bits)).map(|(u, _)| bits(&u)),
                 );
                 *rest = map3(r, Self::from_bits);
                 done
@@ -331,6 +346,9 @@ fn wide_mul_shift<W: WideMulShift>(e: W, x: W::Narrow, s: u32) -> W {
 trait RotationKernel: Sized {
     type Wide;
     const HAS: bool;
+    /// The step (`true`), or `false` where the type has no kernel. `normalize`: the
+    /// format's [`Scalar::normalize3`] on raw bits, for the kernel's exact renormalization.
+    #[allow(clippy::too_many_arguments)]
     fn step(
         acc: &mut [Self::Wide; 3],
         rest: &mut [Self; 3],
@@ -339,6 +357,7 @@ trait RotationKernel: Sized {
         dt: (i32, u32),
         w: (i32, u32),
         frac: u32,
+        normalize: impl Fn([Self; 3]) -> Option<[Self; 3]>,
     ) -> bool;
 }
 impl RotationKernel for i16 {
@@ -353,6 +372,7 @@ impl RotationKernel for i16 {
         dt: (i32, u32),
         w: (i32, u32),
         frac: u32,
+        normalize: impl Fn([i16; 3]) -> Option<[i16; 3]>,
     ) -> bool {
         use crate::qmath::rotation16::{rotation_step_i16, RawCoef};
         // 16-bit mantissas: |mant| < 2^15.
@@ -360,7 +380,8 @@ impl RotationKernel for i16 {
             mant: mant as i16,
             shift,
         };
-        rotation_step_i16(acc, rest, rates, vote, raw(dt), raw(w), frac)
+        rotation_step_i16(acc, rest, rates, vote, raw(dt), raw(w), frac, normalize);
+        true
     }
 }
 impl RotationKernel for i32 {
@@ -375,6 +396,7 @@ impl RotationKernel for i32 {
         _: (i32, u32),
         _: (i32, u32),
         _: u32,
+        _: impl Fn([i32; 3]) -> Option<[i32; 3]>,
     ) -> bool {
         false
     }

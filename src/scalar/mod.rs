@@ -151,10 +151,9 @@ pub trait Scalar:
     const ROTATION_KERNEL: bool = false;
     /// The rotation mode's step in the format's own integer arithmetic, for types that have
     /// a kernel for it (the 16-bit Q formats): the accumulator `acc` turned by `rates`
-    /// (rad/s) over `dt`, corrected toward the unit vector `vote` by `w_acc` and brought back
-    /// to unit length, and `rest` set to it rounded. Returns `false`, changing nothing, where
-    /// the general step applies (every other type, and states or coefficients outside the
-    /// kernel's bounds).
+    /// (rad/s) over `dt`, corrected toward the vote by `w_acc` and brought back to unit
+    /// length, and `rest` set to it rounded (`Rest(n−1)` on entry). Returns `false`, changing
+    /// nothing, for the types without one (the general step applies).
     #[doc(hidden)]
     #[inline(always)]
     fn rotation_kernel(
