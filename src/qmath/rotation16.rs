@@ -219,10 +219,13 @@ fn turn<const F: u32>(c: [i32; 3], w: &[i16; 3], dt: RawCoef) -> [i32; 3] {
     ]
 }
 
-/// `x·T` rounded: `x·m` shifted by `k + 1` (`k` = shift − 1, at most 31).
+/// `x·T` rounded: `x·m` shifted by `k + 1` (`k` = shift − 1, in 17..=31), as the high half
+/// `h = floor(x·m / 2^16)` (`|h| < 2^14`) shifted as an `i16` (`floor(h / 2^(k−16))` is
+/// `floor(x·m / 2^k)`: half the bytes per round on AVR).
 #[inline(always)]
 fn times_dt(x: i16, m: i16, k: u32) -> i16 {
-    ((shr_i32(mul(x, m), k) + 1) >> 1) as i16
+    let h = (mul(x, m) >> 16) as i16;
+    ((h >> (k - 16)) + 1) >> 1
 }
 
 /// `2T·f + T·s`, floored: `(f·m + s·m/2) >> k`.
