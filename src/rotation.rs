@@ -13,6 +13,10 @@
 //! assert!((out.rest[2] - 1.0).abs() < 1e-6);
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
+//!
+//! The 16-bit Q formats take the step in a kernel of their own (16/32-bit integers, bounds
+//! checked once, `Rest` rounded to Q14 for its products; a step of 1/8 s or more in
+//! sub-steps); every other type on the [`Scalar`] operations.
 
 use crate::estimator::{turn, Mode, StepCoefs, Turn, UnitAcc};
 use crate::scalar::{map3, Scalar};
