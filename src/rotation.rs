@@ -48,8 +48,7 @@ impl<T: Scalar> Default for Rotation<T> {
 impl<T: Scalar> Mode<T> for Rotation<T> {
     #[inline]
     fn turns(&self) -> bool {
-        // A type with its own rotation kernel turns without a `Turn` (made here if its
-        // kernel declines).
+        // A type with its own rotation kernel turns from the rates themselves.
         !T::ROTATION_KERNEL
     }
     fn reset(&mut self, rest: [T; 3]) {
@@ -76,7 +75,7 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         {
             return false;
         }
-        self.general_step(rest, rates, w, vote, k);
+        self.general_step(rest, w, vote, k);
         false
     }
 }
@@ -87,20 +86,10 @@ impl<T: Scalar> Rotation<T> {
     fn general_step(
         &mut self,
         rest: &mut [T; 3],
-        rates: Option<[T; 3]>,
         w: Option<&Turn<T>>,
         vote: Option<[T; 3]>,
         k: &StepCoefs<T>,
     ) {
-        let own_turn;
-        let w = match (w, rates) {
-            (Some(w), _) => Some(w),
-            (None, Some(rates)) => {
-                own_turn = Turn::new(rates, k.dt);
-                Some(&own_turn)
-            }
-            (None, None) => None,
-        };
         let r = *rest;
         // The gyro reading was rejected: Rgyro = Rest(n−1), with its guard bits (as in the
         // article's mode).
@@ -177,7 +166,7 @@ mod tests {
         let (rates, vote) = (q(rates), vote.map(q));
         if general {
             let turn = Turn::new(rates, k.dt);
-            mode.general_step(&mut r, Some(rates), Some(&turn), vote, k);
+            mode.general_step(&mut r, Some(&turn), vote, k);
         } else {
             let took = T::rotation_kernel(
                 &mut mode.unit.acc,

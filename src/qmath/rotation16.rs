@@ -6,8 +6,9 @@
 //! intermediate to the format and saturates it; here the bounds are proven once, at the
 //! entry, so the step needs no saturation, every shift but the three per coefficient is a
 //! constant, and the rounded `Rest` the products use is Q14 (two to six bits finer than the
-//! format). Where a bound does not hold (a coefficient too large, a state off unit length)
-//! the kernel declines and the caller takes the general step.
+//! format). Where a bound does not hold (a slow sample rate, a state off unit length) the
+//! step is brought within it (sub-steps, an exact normalization): the kernel takes every
+//! step, and the general step is not linked for these formats.
 //!
 //! Units: `frac` = F fractional bits of the format (8..=13); the accumulator has
 //! G = F + 16; rates rad/s, the vote and `Rest` dimensionless.
