@@ -63,19 +63,12 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
         k: &StepCoefs<T>,
     ) -> bool {
         // The 16-bit formats' kernel takes every step (the general step is not linked there).
-        if T::ROTATION_KERNEL
-            && T::rotation_kernel(
-                &mut self.unit.acc,
-                rest,
-                rates.as_ref(),
-                vote.as_ref(),
-                k.dt,
-                k.w_acc,
-            )
-        {
-            return false;
+        if T::ROTATION_KERNEL {
+            let (acc, rates, vote) = (&mut self.unit.acc, rates.as_ref(), vote.as_ref());
+            T::rotation_kernel(acc, rest, rates, vote, k.dt, k.w_acc);
+        } else {
+            self.general_step(rest, w, vote, k);
         }
-        self.general_step(rest, w, vote, k);
         false
     }
 }
@@ -150,8 +143,7 @@ mod tests {
         }
     }
 
-    /// One step of `Rotation<T>` from `rest`; `general` forces the general step, otherwise
-    /// the kernel must take it.
+    /// One step of `Rotation<T>` from `rest`: the general step, or the type's kernel.
     fn one_step<T: Scalar>(
         rest: [f64; 3],
         rates: [f64; 3],
@@ -168,7 +160,8 @@ mod tests {
             let turn = Turn::new(rates, k.dt);
             mode.general_step(&mut r, Some(&turn), vote, k);
         } else {
-            let took = T::rotation_kernel(
+            assert!(T::ROTATION_KERNEL);
+            T::rotation_kernel(
                 &mut mode.unit.acc,
                 &mut r,
                 Some(&rates),
@@ -176,7 +169,6 @@ mod tests {
                 k.dt,
                 k.w_acc,
             );
-            assert!(took, "the kernel declined a step inside its bounds");
         }
         r.map(T::to_f64)
     }
@@ -186,8 +178,8 @@ mod tests {
     }
 
     /// On 20,000 random steps (rates to the format's range or 0.3 rad per step, 50 Hz to
-    /// 2 kHz, with and without a vote) the kernel is within 3 LSB of the general step, and on average no farther
-    /// from the f64 step of the same rounded inputs.
+    /// 2 kHz, with and without a vote) the kernel is within 1 LSB of the general step, and on
+    /// average no farther from the f64 step of the same rounded inputs.
     fn matches_general<T: Scalar>(seed: u64, lsb: f64, max_rate: f64) {
         let mut rng = Rng(seed);
         let (mut err_kernel, mut err_general, mut worst) = (0.0, 0.0, 0.0f64);
@@ -216,7 +208,9 @@ mod tests {
             err_kernel += dist(kernel, exact);
             err_general += dist(general, exact);
         }
-        assert!(worst <= 3.0 * lsb, "kernel vs general: {} LSB", worst / lsb);
+        // Measured: 1 LSB in every format (these seeds), the kernel's mean error 0.38 to 0.40
+        // LSB against the general step's 0.44.
+        assert!(worst <= lsb, "kernel vs general: {} LSB", worst / lsb);
         assert!(
             err_kernel <= err_general,
             "mean error vs f64: kernel {} LSB, general {} LSB",
@@ -234,7 +228,7 @@ mod tests {
     }
 
     /// Any bits, any coefficient: the kernel never overflows (the tests run with overflow
-    /// checks), takes every step and leaves a unit accumulator.
+    /// checks) and leaves an accumulator within 3 LSB of unit length.
     fn total<T: Scalar<Acc = i32>>(seed: u64, lsb: f64) {
         let mut rng = Rng(seed);
         for i in 0..50_000 {
@@ -255,17 +249,11 @@ mod tests {
             };
             let mut rest = rng.unit().map(T::from_f64);
             let vote = (i % 2 == 0).then_some(&vote);
-            assert!(T::rotation_kernel(
-                &mut acc,
-                &mut rest,
-                Some(&rates),
-                vote,
-                dt,
-                w
-            ));
+            T::rotation_kernel(&mut acc, &mut rest, Some(&rates), vote, dt, w);
             let now = acc.map(|c| c as f64 / (1u64 << 16) as f64 * lsb);
             let len = (now[0] * now[0] + now[1] * now[1] + now[2] * now[2]).sqrt();
-            assert!((len - 1.0).abs() < 0.01, "length {len}");
+            // Measured: at most 2.3 LSB (a state renormalized at the format's precision).
+            assert!((len - 1.0).abs() <= 3.0 * lsb, "length {len}");
         }
     }
 

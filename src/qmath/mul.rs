@@ -184,12 +184,18 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
     let p = mul_i16_i16_i32(a, b);
     let f = if frac > 15 { 15 } else { frac };
     let r = if f == 0 { p } else { (p + (1 << (f - 1))) >> f };
-    if r > i16::MAX as i32 {
+    sat_i16(r)
+}
+
+/// `x` clamped to `[i16::MIN, i16::MAX]`.
+#[inline(always)]
+pub(crate) fn sat_i16(x: i32) -> i16 {
+    if x > i16::MAX as i32 {
         i16::MAX
-    } else if r < i16::MIN as i32 {
+    } else if x < i16::MIN as i32 {
         i16::MIN
     } else {
-        r as i16
+        x as i16
     }
 }
 

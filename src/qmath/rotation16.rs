@@ -13,7 +13,7 @@
 //! Units: `frac` = F fractional bits of the format (8..=13); the accumulator has
 //! G = F + 16; rates rad/s, the vote and `Rest` dimensionless.
 
-use super::mul::mul_i16_i16_i32 as mul;
+use super::mul::{mul_i16_i16_i32 as mul, sat_i16 as sat16};
 use super::shift::shr_i32;
 
 /// A coefficient `mant · 2^−shift` (the raw parts of [`Coef`](crate::Coef)).
@@ -294,16 +294,4 @@ fn settle<const F: u32>(mut c: [i32; 3]) -> Option<[i32; 3]> {
 #[inline(always)]
 fn newton_one<const F: u32>(c: i32, r: i16, e16: i16) -> i32 {
     c - ((mul(r, e16) + (1 << (14 - F))) >> (15 - F))
-}
-
-/// Saturates to i16.
-#[inline(always)]
-fn sat16(x: i32) -> i16 {
-    if x > i16::MAX as i32 {
-        i16::MAX
-    } else if x < i16::MIN as i32 {
-        i16::MIN
-    } else {
-        x as i16
-    }
 }

@@ -233,10 +233,10 @@ macro_rules! fixed_scalar {
                 vote: Option<&[Self; 3]>,
                 dt: Coef<Self>,
                 w_acc: Coef<Self>,
-            ) -> bool {
+            ) {
                 let bits = |v: &[Self; 3]| [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
                 let mut r = bits(rest);
-                let done = <$bits as RotationKernel>::step(
+                <$bits as RotationKernel>::step(
                     acc,
                     &mut r,
                     rates.map(bits).as_ref(),
@@ -247,7 +247,6 @@ macro_rules! fixed_scalar {
                     |v| Self::normalize3(map3(v, Self::from_bits)).map(|(u, _)| bits(&u)),
                 );
                 *rest = map3(r, Self::from_bits);
-                done
             }
             #[inline(always)]
             fn from_acc(a: Self::Acc) -> Self {
@@ -346,7 +345,7 @@ fn wide_mul_shift<W: WideMulShift>(e: W, x: W::Narrow, s: u32) -> W {
 trait RotationKernel: Sized {
     type Wide;
     const HAS: bool;
-    /// The step (`true`), or `false` where the type has no kernel. `normalize`: the
+    /// The step (nothing where the type has no kernel, `HAS` false). `normalize`: the
     /// format's [`Scalar::normalize3`] on raw bits, for the kernel's exact renormalization.
     #[allow(clippy::too_many_arguments)]
     fn step(
@@ -358,7 +357,7 @@ trait RotationKernel: Sized {
         w: (i32, u32),
         frac: u32,
         normalize: impl Fn([Self; 3]) -> Option<[Self; 3]>,
-    ) -> bool;
+    );
 }
 impl RotationKernel for i16 {
     type Wide = i32;
@@ -373,7 +372,7 @@ impl RotationKernel for i16 {
         w: (i32, u32),
         frac: u32,
         normalize: impl Fn([i16; 3]) -> Option<[i16; 3]>,
-    ) -> bool {
+    ) {
         use crate::qmath::rotation16::{rotation_step_i16, RawCoef};
         // 16-bit mantissas: |mant| < 2^15.
         let raw = |(mant, shift): (i32, u32)| RawCoef {
@@ -381,7 +380,6 @@ impl RotationKernel for i16 {
             shift,
         };
         rotation_step_i16(acc, rest, rates, vote, raw(dt), raw(w), frac, normalize);
-        true
     }
 }
 impl RotationKernel for i32 {
@@ -397,8 +395,7 @@ impl RotationKernel for i32 {
         _: (i32, u32),
         _: u32,
         _: impl Fn([i32; 3]) -> Option<[i32; 3]>,
-    ) -> bool {
-        false
+    ) {
     }
 }
 

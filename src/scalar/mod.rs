@@ -150,10 +150,10 @@ pub trait Scalar:
     #[doc(hidden)]
     const ROTATION_KERNEL: bool = false;
     /// The rotation mode's step in the format's own integer arithmetic, for types that have
-    /// a kernel for it (the 16-bit Q formats): the accumulator `acc` turned by `rates`
-    /// (rad/s) over `dt`, corrected toward the vote by `w_acc` and brought back to unit
-    /// length, and `rest` set to it rounded (`Rest(n−1)` on entry). Returns `false`, changing
-    /// nothing, for the types without one (the general step applies).
+    /// a kernel for it ([`Scalar::ROTATION_KERNEL`]: the 16-bit Q formats): the accumulator
+    /// `acc` turned by `rates` (rad/s) over `dt`, corrected toward the vote by `w_acc` and
+    /// brought back to unit length, and `rest` set to it rounded (`Rest(n−1)` on entry).
+    /// Changes nothing for the types without one (the general step applies there).
     #[doc(hidden)]
     #[inline(always)]
     fn rotation_kernel(
@@ -163,8 +163,7 @@ pub trait Scalar:
         vote: Option<&[Self; 3]>,
         dt: Coef<Self>,
         w_acc: Coef<Self>,
-    ) -> bool {
+    ) {
         let _ = (acc, rest, rates, vote, dt, w_acc);
-        false
     }
 }
