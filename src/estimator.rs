@@ -29,7 +29,7 @@
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::scalar::{map3, Coef, Format, Scalar, Value};
+use crate::scalar::{copy3, map3, Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
 
@@ -106,9 +106,11 @@ impl<T: Scalar> Turn<T> {
     /// The turn of rates `w` (rad/s) over a step `dt`.
     #[inline]
     pub fn new(w: [T; 3], dt: Coef<T>) -> Self {
+        // Written out, without closures (at opt-level "z" on AVR a closure stays a call).
+        let [w0, w1, w2] = w;
         Turn {
-            half: map3(w, T::half),
-            step: map3(w, |x| x.mul_coef(dt)),
+            half: [w0.half(), w1.half(), w2.half()],
+            step: [w0.mul_coef(dt), w1.mul_coef(dt), w2.mul_coef(dt)],
         }
     }
 }
@@ -359,7 +361,7 @@ where
         let [gx, gy, gz] = gyro;
         let gyro_ok = gx.is_finite() && gy.is_finite() && gz.is_finite();
         let mut out = Output {
-            rest: self.rest,
+            rest: copy3(&self.rest),
             accel_norm: match acc {
                 Some((_, n)) => n,
                 None => T::ZERO,
@@ -414,10 +416,10 @@ where
         let gated = match acc {
             Some((unit, n)) => {
                 let v = self.gate.screen(&Screen {
-                    accel,
-                    unit,
+                    accel: copy3(&accel),
+                    unit: copy3(&unit),
                     accel_norm: n,
-                    rest: self.rest,
+                    rest: copy3(&self.rest),
                     rates,
                     k: &self.k,
                     at_rest: rest_w.is_some(),
@@ -482,7 +484,7 @@ where
         if let Some(v) = vote {
             self.bias.feedback(self.rest, v, &self.k);
         }
-        out.rest = self.rest;
+        out.rest = copy3(&self.rest);
         out
     }
 
@@ -683,7 +685,7 @@ impl<T: Scalar> UnitAcc<T> {
                     extra += 1;
                     e = T::len_err(now);
                 }
-                self.acc = acc;
+                self.acc = copy3(&acc);
                 return now;
             }
         }

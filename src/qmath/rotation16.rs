@@ -105,7 +105,11 @@ fn step<const F: u32>(
         let a_ok = a[0].unsigned_abs() <= unit
             && a[1].unsigned_abs() <= unit
             && a[2].unsigned_abs() <= unit;
-        let a = if a_ok { Some(*a) } else { normalize(*a) };
+        let a = if a_ok {
+            Some([a[0], a[1], a[2]])
+        } else {
+            normalize(*a)
+        };
         if let Some(a) = a {
             // w < 1 (s ≥ 15) keeps `c` between the state and the vote.
             c = if w.shift < 15 {

@@ -91,7 +91,11 @@ macro_rules! fixed_scalar {
             fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
                 // Each product floored to two bits below its LSB (< 2^(2·BITS−4)): the sum
                 // of three and half an LSB fit the wide type.
-                let q = |x: Self, y: Self| $mul(x.to_bits(), y.to_bits()) >> (F::U32 - 2);
+                // A function, not a closure: at opt-level "z" on AVR a closure stays a call.
+                #[inline(always)]
+                fn q<G: $leq>(x: $fix<G>, y: $fix<G>) -> $wide {
+                    $mul(x.to_bits(), y.to_bits()) >> (G::U32 - 2)
+                }
                 let p = q(a[0], b[0]) + q(a[1], b[1]) + q(a[2], b[2]);
                 Self::from_bits(sat::<$bits, $wide>((p + 2) >> 2))
             }
@@ -234,7 +238,11 @@ macro_rules! fixed_scalar {
                 dt: Coef<Self>,
                 w_acc: Coef<Self>,
             ) {
-                let bits = |v: &[Self; 3]| [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+                // A function, not a closure: at opt-level "z" on AVR a closure stays a call.
+                #[inline(always)]
+                fn bits<G: $leq>(v: &[$fix<G>; 3]) -> [$bits; 3] {
+                    [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()]
+                }
                 let mut r = bits(rest);
                 <$bits as RotationKernel>::step(
                     acc,

@@ -31,6 +31,14 @@ mod float_impl;
 pub(crate) use consts::pow2;
 pub use consts::{Coef, CountCoef, Value};
 
+/// `v` copied component by component: on AVR at opt-level "z" a copy of the whole array (a
+/// few bytes) is a call of `memcpy`, about 100 cycles for six bytes; the components' own
+/// loads and stores are inline.
+#[inline(always)]
+pub(crate) fn copy3<A: Copy>(v: &[A; 3]) -> [A; 3] {
+    [v[0], v[1], v[2]]
+}
+
 /// `[f(v[0]), f(v[1]), f(v[2])]`: what `array::map` does, written out so that it is inlined
 /// at every opt-level (at "z" on AVR, `map` stays a call through its drain iterator and
 /// copies the arrays).

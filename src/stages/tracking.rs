@@ -237,19 +237,18 @@ impl<T: Scalar> BiasTracker<T> {
     /// The bias, each component clamped to `±max_bias`.
     #[inline]
     fn clamp(&mut self) {
+        // In place (a copy of the array is a `memcpy` call on AVR).
         let lim = self.max_bias.get();
-        let mut b = self.bias;
         let mut i = 0;
         while i < 3 {
-            let v = T::from_acc(b[i]);
+            let v = T::from_acc(self.bias[i]);
             if v > lim {
-                b[i] = lim.to_acc();
+                self.bias[i] = lim.to_acc();
             } else if v < lim.neg_s() {
-                b[i] = lim.neg_s().to_acc();
+                self.bias[i] = lim.neg_s().to_acc();
             }
             i += 1;
         }
-        self.bias = b;
     }
 }
 
