@@ -221,3 +221,29 @@ fn mul_q_i16_is_within_one_lsb_of_fixed_which_floors() {
     // Round to nearest differs from the floor for about half of the products.
     assert!(differ > 0);
 }
+
+/// The AVR kernels' asm names no allocated register pair in `movw`: a `reg_pair` operand may
+/// be given an odd-aligned pair, which `movw` cannot encode, and the assembler then writes
+/// another pair silently (seen: the estimator computed other bits on the ATmega than on the
+/// host). Every template line of the module is checked.
+#[test]
+fn avr_kernels_move_products_without_movw_to_allocated_pairs() {
+    let src = include_str!("../src/qmath/mul/avr.rs");
+    let asm_lines: Vec<&str> = src
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with('"'))
+        .collect();
+    assert!(
+        asm_lines.len() >= 45,
+        "asm template lines: {}",
+        asm_lines.len()
+    );
+    for l in &asm_lines {
+        let ins = l.trim_matches(|c| c == '"' || c == ',');
+        assert!(
+            !(ins.starts_with("movw") && ins.contains('{')),
+            "movw to an allocated pair: {l}"
+        );
+    }
+}

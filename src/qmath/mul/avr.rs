@@ -19,14 +19,18 @@
 //!   clobbers (`out`, not `lateout`) and cannot share a register with an input.
 //! - The status register is changed (`options` without `preserves_flags`); no memory and
 //!   no stack are touched.
+//! - A `reg_pair` operand may be given an odd-aligned pair (`r14:r13` was seen), which
+//!   `movw` cannot name: the assembler then encodes another pair without a word of warning
+//!   (`movw r13, r0` became `movw r26, r0`, clobbering `r27:r26`). So the products leave
+//!   `r1:r0` by two `mov`s, never by `movw` to an allocated pair.
 //!
-//! Cost (not measured; `mul*` 2 cycles, the rest 1): signed 22 cycles, unsigned 20,
-//! signed×unsigned 21, each including the 3 cycles of the `r0`/`r1` contract.
+//! Cost (not measured; `mul*` 2 cycles, the rest 1): signed 24 cycles, unsigned 22,
+//! signed×unsigned 23, each including the 3 cycles of the `r0`/`r1` contract.
 
 use core::arch::asm;
 
 /// Signed 16×16→32 on the AVR hardware multiplier (AVR201 "muls16x16_32"): the twin of
-/// `super::mul_i16_i16_i32_portable`. 18 instructions, 22 cycles.
+/// `super::mul_i16_i16_i32_portable`. 20 instructions, 24 cycles.
 ///
 /// `a = ah 2^8 + al`, `b = bh 2^8 + bl` (high bytes signed, low bytes unsigned):
 /// `a b = ah bh 2^16 + (ah bl + bh al) 2^8 + al bl`. The two cross products are signed
@@ -48,9 +52,11 @@ pub fn mul_i16_i16_i32_avr(a: i16, b: i16) -> i32 {
             "mov {t}, r0",
             "clr {z}",
             "muls r23, r21",     // ah * bh, signed
-            "movw {hi:l}, r0",
+            "mov {hi:l}, r0",
+            "mov {hi:h}, r1",
             "mul r22, r20",      // al * bl, unsigned
-            "movw {lo:l}, r0",
+            "mov {lo:l}, r0",
+            "mov {lo:h}, r1",
             "mulsu r23, r20",    // ah * bl, signed * unsigned; C = sign
             "sbc {hi:h}, {z}",
             "add {lo:h}, r0",
@@ -78,7 +84,7 @@ pub fn mul_i16_i16_i32_avr(a: i16, b: i16) -> i32 {
 }
 
 /// Unsigned 16×16→32 (AVR201 "mul16x16_32"): the twin of
-/// `super::mul_u16_u16_u32_portable`. 16 instructions, 20 cycles. `mul` takes any
+/// `super::mul_u16_u16_u32_portable`. 18 instructions, 22 cycles. `mul` takes any
 /// register, so the inputs are not pinned.
 #[inline(always)]
 pub fn mul_u16_u16_u32_avr(a: u16, b: u16) -> u32 {
@@ -92,9 +98,11 @@ pub fn mul_u16_u16_u32_avr(a: u16, b: u16) -> u32 {
             "mov {t}, r0",
             "clr {z}",
             "mul {ah}, {bh}",
-            "movw {hi:l}, r0",
+            "mov {hi:l}, r0",
+            "mov {hi:h}, r1",
             "mul {al}, {bl}",
-            "movw {lo:l}, r0",
+            "mov {lo:l}, r0",
+            "mov {lo:h}, r1",
             "mul {ah}, {bl}",
             "add {lo:h}, r0",
             "adc {hi:l}, r1",
@@ -121,7 +129,7 @@ pub fn mul_u16_u16_u32_avr(a: u16, b: u16) -> u32 {
 
 /// Signed×unsigned 16×16→32 (`a` signed, `b` unsigned; AVR201's signed scheme with the
 /// unsigned operand's high byte): the twin of `super::mul_i16_u16_i32_portable`.
-/// 17 instructions, 21 cycles.
+/// 19 instructions, 23 cycles.
 ///
 /// `a b = ah bh 2^16 + (ah bl + al bh) 2^8 + al bl` with `ah` signed and `al`, `bh`, `bl`
 /// unsigned: `ah bh` and `ah bl` by `mulsu` (the second sign-extended by `sbc` as in
@@ -138,9 +146,11 @@ pub fn mul_i16_u16_i32_avr(a: i16, b: u16) -> i32 {
             "mov {t}, r0",
             "clr {z}",
             "mulsu r23, r21",    // ah * bh, signed * unsigned
-            "movw {hi:l}, r0",
+            "mov {hi:l}, r0",
+            "mov {hi:h}, r1",
             "mul r22, r20",      // al * bl
-            "movw {lo:l}, r0",
+            "mov {lo:l}, r0",
+            "mov {lo:h}, r1",
             "mulsu r23, r20",    // ah * bl, signed * unsigned; C = sign
             "sbc {hi:h}, {z}",
             "add {lo:h}, r0",
