@@ -15,6 +15,7 @@
 
 use super::mul::{mul_i16_i16_i32 as mul, sat_i16 as sat16};
 use super::shift::shr_i32;
+use crate::scalar::copy3;
 
 /// A coefficient `mant · 2^−shift` (the raw parts of [`Coef`](crate::Coef)).
 #[derive(Clone, Copy, Debug)]
@@ -105,11 +106,7 @@ fn step<const F: u32>(
         let a_ok = a[0].unsigned_abs() <= unit
             && a[1].unsigned_abs() <= unit
             && a[2].unsigned_abs() <= unit;
-        let a = if a_ok {
-            Some([a[0], a[1], a[2]])
-        } else {
-            normalize(*a)
-        };
+        let a = if a_ok { Some(copy3(a)) } else { normalize(*a) };
         if let Some(a) = a {
             // w < 1 (s ≥ 15) keeps `c` between the state and the vote.
             c = if w.shift < 15 {
