@@ -29,7 +29,8 @@
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::scalar::{copy3, map3, Coef, Format, Scalar, Value};
+use crate::qmath::copy3;
+use crate::scalar::{map3, Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
 

@@ -144,6 +144,14 @@ pub use sqrt::{sqrt_i16, sqrt_i32};
 // Small helpers
 // ---------------------------------------------------------------------------------------------
 
+/// `v` copied component by component: on AVR at opt-level "z" a copy of the whole array (a
+/// few bytes) is a call of `memcpy`, about 100 cycles for six bytes; the components' own
+/// loads and stores are inline.
+#[inline(always)]
+pub(crate) fn copy3<A: Copy>(v: &[A; 3]) -> [A; 3] {
+    [v[0], v[1], v[2]]
+}
+
 /// High word of the 64-bit product of two `u32`, exact.
 ///
 /// 64-bit hosts use the native widening multiply; elsewhere (Cortex-M0 has no 32x32->64

@@ -13,9 +13,9 @@
 //! Units: `frac` = F fractional bits of the format (8..=13); the accumulator has
 //! G = F + 16; rates rad/s, the vote and `Rest` dimensionless.
 
+use super::copy3;
 use super::mul::{mul_i16_i16_i32 as mul, sat_i16 as sat16};
 use super::shift::shr_i32;
-use crate::scalar::copy3;
 
 /// A coefficient `mant · 2^−shift` (the raw parts of [`Coef`](crate::Coef)).
 #[derive(Clone, Copy, Debug)]

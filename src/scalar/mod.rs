@@ -31,17 +31,11 @@ mod float_impl;
 pub(crate) use consts::pow2;
 pub use consts::{Coef, CountCoef, Value};
 
-/// `v` copied component by component: on AVR at opt-level "z" a copy of the whole array (a
-/// few bytes) is a call of `memcpy`, about 100 cycles for six bytes; the components' own
-/// loads and stores are inline.
-#[inline(always)]
-pub(crate) fn copy3<A: Copy>(v: &[A; 3]) -> [A; 3] {
-    [v[0], v[1], v[2]]
-}
-
 /// `[f(v[0]), f(v[1]), f(v[2])]`: what `array::map` does, written out so that it is inlined
 /// at every opt-level (at "z" on AVR, `map` stays a call through its drain iterator and
-/// copies the arrays).
+/// copies the arrays). `f` itself is inlined only if it is an `#[inline(always)]` function
+/// (`T::from_acc`): a closure is a function of its own, which at "z" on AVR stays a call
+/// per component, so the step's hot path writes such calls out instead.
 #[inline(always)]
 pub(crate) fn map3<A: Copy, B>(v: [A; 3], f: impl Fn(A) -> B) -> [B; 3] {
     [f(v[0]), f(v[1]), f(v[2])]
