@@ -2,12 +2,21 @@
 //! so that no float conversion runs on the target. Accelerations m/s² -> g (by inclino-data's standard gravity),
 //! rates stay in rad/s. Fixed-point values round to nearest and saturate (`fixed`'s
 //! `saturating_from_num`), floats round to nearest (`as f32`).
+//!
+//! The 32-bit Q formats share one table of 16-bit values, as a 16-bit sensor gives them:
+//! the accelerometer in units of 2^-12 g, the gyro in 2^-11 rad/s (`IN_WIDE16`). The
+//! firmware widens them to the format by a left shift, which is exact: every value of the
+//! excerpt is within each format's range (checked here). So their table takes as much flash
+//! as the 16-bit formats' tables do (3 KB), not twice that.
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use std::{env, fmt::Write as _, fs, path::PathBuf};
 
 const CSV: &str = "../data/broad_01_slow_rotation_rows22800-23055.csv";
 /// Operand sets for the primitive benchmarks: one every PRIM_STRIDE samples.
 const PRIM_N: usize = 16;
+/// Fractional bits of the accelerometer (g) and the gyro (rad/s) in `IN_WIDE16`.
+const ACC_FRAC: u32 = 12;
+const GYR_FRAC: u32 = 11;
 
 fn main() {
     println!("cargo:rerun-if-changed={CSV}");
@@ -58,6 +67,33 @@ fn main() {
         "/// Operand sets per primitive benchmark.\npub const PRIM_N: usize = {PRIM_N};"
     )
     .unwrap();
+    // The 32-bit Q formats' shared table: accelerometer Q12 (g), gyro Q11 (rad/s).
+    let wide16: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            (0..6)
+                .map(|k| {
+                    let frac = if k < 3 { ACC_FRAC } else { GYR_FRAC };
+                    let v = (r[k] * f64::from(1u32 << frac)).round();
+                    // The widest shift (I4F28: 16 and 17 bits) must not overflow i32.
+                    assert!(
+                        v.abs() < f64::from(1u32 << (frac + 3)),
+                        "input beyond ±8 in the excerpt: {}",
+                        r[k]
+                    );
+                    v
+                })
+                .collect()
+        })
+        .collect();
+    writeln!(
+        out,
+        "/// Fractional bits of IN_WIDE16's accelerometer (g) and gyro (rad/s) columns.\npub const WIDE16_FRAC: [u32; 2] = [{ACC_FRAC}, {GYR_FRAC}];"
+    )
+    .unwrap();
+    emit(&mut out, "IN_WIDE16", "i16", 6, &wide16, |x| {
+        (x as i16).to_string()
+    });
     type Conv = fn(f64) -> String;
     let types: [(&str, &str, Conv); 7] = [
         ("F32", "u32", |x| format!("{:#010x}", (x as f32).to_bits())),
@@ -79,14 +115,16 @@ fn main() {
         }),
     ];
     for (name, raw, conv) in types {
-        emit(
-            &mut out,
-            &format!("IN_{name}"),
-            raw,
-            6,
-            &rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
-            conv,
-        );
+        if raw != "i32" {
+            emit(
+                &mut out,
+                &format!("IN_{name}"),
+                raw,
+                6,
+                &rows.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+                conv,
+            );
+        }
         emit(
             &mut out,
             &format!("PRIM_{name}"),

@@ -119,6 +119,40 @@ macro_rules! prec {
         }
     };
 }
+/// A 32-bit Q format: its inputs from the shared 16-bit table `IN_WIDE16`, widened by a
+/// left shift to the format's fractional bits (exact: build.rs checks the range). The row is
+/// loaded where it is used, as for the other types; the widening is one function out of
+/// line, so that the base image holds the same code as an estimator image (inlined, the
+/// widening of the inputs that the empty step does not read would be left out of the base
+/// only, and counted as the estimator's flash).
+macro_rules! wide {
+    ($t:ty, $name:literal, $prim:ident) => {
+        impl Prec for $t {
+            const NAME: &'static str = $name;
+            #[inline(always)]
+            fn input(i: usize) -> ([Self; 3], [Self; 3]) {
+                #[inline(never)]
+                fn widen(r: &[i16; 6]) -> ([$t; 3], [$t; 3]) {
+                    const ACC: u32 = <$t>::FRAC_NBITS - inputs::WIDE16_FRAC[0];
+                    const GYR: u32 = <$t>::FRAC_NBITS - inputs::WIDE16_FRAC[1];
+                    let w = |k: usize, shift: u32| <$t>::from_bits((r[k] as i32) << shift);
+                    (
+                        [w(0, ACC), w(1, ACC), w(2, ACC)],
+                        [w(3, GYR), w(4, GYR), w(5, GYR)],
+                    )
+                }
+                widen(&load(core::ptr::addr_of!(inputs::IN_WIDE16), i))
+            }
+            #[inline(always)]
+            fn prim(i: usize) -> [Self; 5] {
+                load(core::ptr::addr_of!(inputs::$prim), i).map(<$t>::from_bits)
+            }
+            fn mix(v: Self, h: &mut Fnv) {
+                h.word(v.to_bits() as u32)
+            }
+        }
+    };
+}
 prec!(f32, "f32", IN_F32, PRIM_F32, f32::from_bits, |v, h| h
     .word(v.to_bits()));
 prec!(f64, "f64", IN_F64, PRIM_F64, f64::from_bits, |v, h| {
@@ -126,22 +160,8 @@ prec!(f64, "f64", IN_F64, PRIM_F64, f64::from_bits, |v, h| {
     h.word(b as u32);
     h.word((b >> 32) as u32);
 });
-prec!(
-    I16F16,
-    "I16F16",
-    IN_I16F16,
-    PRIM_I16F16,
-    I16F16::from_bits,
-    |v, h| h.word(v.to_bits() as u32)
-);
-prec!(
-    I4F28,
-    "I4F28",
-    IN_I4F28,
-    PRIM_I4F28,
-    I4F28::from_bits,
-    |v, h| h.word(v.to_bits() as u32)
-);
+wide!(I16F16, "I16F16", PRIM_I16F16);
+wide!(I4F28, "I4F28", PRIM_I4F28);
 prec!(
     I4F12,
     "I4F12",
@@ -150,14 +170,7 @@ prec!(
     I4F12::from_bits,
     |v, h| h.word(v.to_bits() as u16 as u32)
 );
-prec!(
-    I8F24,
-    "I8F24",
-    IN_I8F24,
-    PRIM_I8F24,
-    I8F24::from_bits,
-    |v, h| h.word(v.to_bits() as u32)
-);
+wide!(I8F24, "I8F24", PRIM_I8F24);
 prec!(
     I6F10,
     "I6F10",

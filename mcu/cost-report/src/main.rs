@@ -512,7 +512,15 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
     writeln!(w, "Input: {N} consecutive samples of BROAD trial 01 (`mcu/data`, CC-BY-4.0), converted to each")?;
     writeln!(
         w,
-        "type's raw bits on the host. A step figure is the mean over samples 1..{} of one",
+        "type's raw bits on the host (the 32-bit Q formats share one table of 16-bit values, as a"
+    )?;
+    writeln!(
+        w,
+        "16-bit sensor gives them: accelerometer in 2^-12 g, gyro in 2^-11 rad/s, widened on the chip"
+    )?;
+    writeln!(
+        w,
+        "by an exact shift). A step figure is the mean over samples 1..{} of one",
         N - 1
     )?;
     writeln!(
