@@ -7,11 +7,22 @@
 //! branch each), then at most 7 single-bit rounds. Elsewhere (the Cortex-M0 shifts any
 //! amount in one cycle) the plain shift. Both give `floor(v / 2^k)`, bit for bit.
 
+/// A run-time shift count (below 256) as the target compares it cheapest: a byte on AVR
+/// (one instruction per compare, where a `u32` takes four), a word elsewhere.
+#[cfg(target_arch = "avr")]
+pub(crate) type Count = u8;
+/// A run-time shift count (below 256) as the target compares it cheapest: a byte on AVR
+/// (one instruction per compare, where a `u32` takes four), a word elsewhere.
+#[cfg(not(target_arch = "avr"))]
+pub(crate) type Count = u32;
+
 /// `v >> k` (floor), `k` in `0..=31`.
 #[inline(always)]
 pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
     #[cfg(target_arch = "avr")]
     {
+        // `k` < 32: its low byte, compared and counted in one register.
+        let k = k as u8;
         let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
         let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
         v >> (k & 7)

@@ -146,7 +146,8 @@ const fn mant_bits(bits: u32) -> u32 {
 }
 
 /// A multiply coefficient for `T`: for fixed point `mant · 2^−shift` with `|mant|` below
-/// `2^(BITS−1)`, normalized to use the full mantissa; for floats the value's bits (an `f64`'s
+/// `2^(BITS−1)`, normalized to use the full mantissa, and `shift` at most 126 (smaller
+/// coefficients are zero; the AVR kernels read the shift as a byte); for floats the value's bits (an `f64`'s
 /// high word in `mant`, its low word in `shift`). Two 32-bit words: what a step copies and
 /// compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -460,7 +461,9 @@ impl<T: Scalar> Coef<T> {
     }
 
     /// `min(self, 1)` (a step fraction `T/τ` that cannot exceed a whole step).
-    #[inline]
+    // Set-up code (a change of the time step): one copy, not one per call, on AVR.
+    #[cfg_attr(target_arch = "avr", inline(never))]
+    #[cfg_attr(not(target_arch = "avr"), inline)]
     pub fn min_one(self) -> Self {
         match T::FORMAT {
             Format::F32 => Self::bits32(self.f32().min(1.0).to_bits()),
@@ -694,6 +697,64 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         *s >> 11
+    }
+
+    /// Every way to make a fixed-point coefficient keeps its shift at most 126: the kernels
+    /// read the shift as one byte on AVR (`qmath::shift::Count`).
+    #[test]
+    fn fixed_point_shifts_fit_a_byte() {
+        fn check<T: Scalar>(c: Coef<T>) {
+            assert!(c.shift <= 126, "{c:?}");
+        }
+        let mut seed = 11u64;
+        let mut made = 0;
+        for _ in 0..20_000 {
+            let r = lcg(&mut seed);
+            // Values from 2^-140 to 2^20, both signs.
+            let e = (r % 161) as i32 - 140;
+            let x = pow2(e) * (1.0 + (r >> 12) as f64 / (1u64 << 41) as f64);
+            let x = if r & 1 == 0 { x } else { -x };
+            let (num, den) = ((r >> 7) as u32 | 1, (r >> 23) as u32 | 1);
+            let n = (r >> 40) as u32;
+            if let (Some(a), Some(b)) = (
+                Coef::<I6F10>::from_f64(x),
+                Coef::<I6F10>::from_ratio(num, den),
+            ) {
+                for c in [
+                    a,
+                    b,
+                    a.times(b),
+                    a.times(a).times(a),
+                    a.double(),
+                    a.min_one(),
+                    a.mul_count(n),
+                ] {
+                    check(c);
+                }
+                made += 1;
+            }
+            if let (Some(a), Some(b)) = (
+                Coef::<I16F16>::from_f64(x),
+                Coef::<I16F16>::from_ratio(num, den),
+            ) {
+                for c in [
+                    a,
+                    b,
+                    a.times(b),
+                    a.times(a).times(a),
+                    a.double(),
+                    a.min_one(),
+                    a.mul_count(n),
+                ] {
+                    check(c);
+                }
+            }
+        }
+        assert!(made > 10_000, "{made}");
+        // The smallest positive coefficient and its square (which underflows to zero).
+        let tiny = Coef::<I6F10>::from_ratio(1, u32::MAX).unwrap();
+        check(tiny);
+        check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
     }
 
     #[test]

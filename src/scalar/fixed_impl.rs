@@ -2,6 +2,7 @@
 //! and `FixedI16<F>` (8 ≤ F ≤ 13), on the kernels of [`crate::qmath`].
 
 use super::{map3, sealed, Coef, Format, Scalar};
+use crate::qmath::shift::Count;
 use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, U13, U16, U29, U8};
 use fixed::{FixedI16, FixedI32};
 
@@ -175,29 +176,36 @@ macro_rules! fixed_scalar {
                 // |mant| < 2^(BITS−1): the product is exact in the wide type, and adding
                 // half an output LSB cannot overflow it.
                 let p = $mul(self.to_bits(), c.mant as $bits);
-                if c.shift >= <$wide>::BITS - 1 {
+                // The shift (at most 126) as a `Count` (a byte on AVR).
+                let s = c.shift as Count;
+                if s >= <$wide>::BITS as Count - 1 {
                     return Self::ZERO; // |p| < 2^(2·BITS−2) ≤ 2^(shift−1): rounds to 0
                 }
                 // Rounded as `(floor(p / 2^(shift−1)) + 1) / 2`, the same bits as
                 // `(p + 2^(shift−1)) >> shift`, with no run-time left shift; the run-time
                 // right shift by whole bytes first on AVR ([`crate::qmath::shift`]).
-                let r = if c.shift == 0 {
+                let r = if s == 0 {
                     p
                 } else {
-                    ($shr(p, c.shift - 1) + 1) >> 1
+                    ($shr(p, (s - 1) as u32) + 1) >> 1
                 };
                 Self::from_bits(sat::<$bits, $wide>(r))
             }
             #[inline]
             fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
                 // x·mant is in units of 2^−shift raw bits, the accumulator in 2^−BITS raw
-                // bits: shift right by shift − BITS (floor), or left with saturation.
+                // bits: shift right by shift − BITS (floor), or left with saturation. The
+                // shift (at most 126) as a `Count` (a byte on AVR).
                 let p = $mul(x.to_bits(), c.mant as $bits); // exact: |mant| < 2^(BITS−1)
-                let g = <$bits>::BITS;
-                let term = if c.shift >= g {
-                    $shr(p, (c.shift - g).min(<$wide>::BITS - 1))
+                let g = <$bits>::BITS as Count;
+                let s = c.shift as Count;
+                let term = if s >= g {
+                    let k = s - g;
+                    let wide = <$wide>::BITS as Count;
+                    let k = if k < wide { k } else { wide - 1 };
+                    $shr(p, k as u32)
                 } else {
-                    let k = g - c.shift;
+                    let k = (g - s) as u32;
                     let lim = <$wide>::MAX >> k;
                     if p > lim {
                         <$wide>::MAX

@@ -267,6 +267,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.tilt.retime(k);
     }
 
+    #[cfg_attr(target_arch = "avr", inline(never))]
     fn correct(&mut self, gyro: [T; 3], accel: Option<([T; 3], T)>, k: &StepCoefs<T>) -> [T; 3] {
         if !self.started {
             // The low-passes start from the first readings.
@@ -357,6 +358,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         sub3(gyro, self.bias())
     }
 
+    #[cfg_attr(target_arch = "avr", inline(never))]
     fn feedback(&mut self, rest: [T; 3], vote: [T; 3], k: &StepCoefs<T>) {
         let rested = self.rest_done_q16 >= self.rest_done_needed_q16;
         let (on, c) = if rested {
