@@ -191,31 +191,40 @@ macro_rules! fixed_scalar {
                 };
                 Self::from_bits(sat::<$bits, $wide>(r))
             }
-            #[inline]
+            #[cfg_attr(target_arch = "avr", inline(always))]
+            #[cfg_attr(not(target_arch = "avr"), inline)]
             fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
                 // x·mant is in units of 2^−shift raw bits, the accumulator in 2^−BITS raw
                 // bits: shift right by shift − BITS (floor), or left with saturation. The
                 // shift (at most 126) as a `Count` (a byte on AVR).
-                let p = $mul(x.to_bits(), c.mant as $bits); // exact: |mant| < 2^(BITS−1)
-                let g = <$bits>::BITS as Count;
-                let s = c.shift as Count;
-                let term = if s >= g {
-                    let k = s - g;
-                    let wide = <$wide>::BITS as Count;
-                    let k = if k < wide { k } else { wide - 1 };
-                    $shr(p, k as u32)
-                } else {
-                    let k = (g - s) as u32;
-                    let lim = <$wide>::MAX >> k;
-                    if p > lim {
-                        <$wide>::MAX
-                    } else if p < -lim {
-                        <$wide>::MIN
+                //
+                // On AVR one function takes the narrow parts (a 16-bit format's mantissa
+                // and shift in three bytes, not the eight of a `Coef`): arguments beyond
+                // r18 land in registers that the callee must save.
+                #[cfg_attr(target_arch = "avr", inline(never))]
+                #[cfg_attr(not(target_arch = "avr"), inline(always))]
+                fn raw(a: $wide, x: $bits, mant: $bits, s: Count) -> $wide {
+                    let p = $mul(x, mant); // exact: |mant| < 2^(BITS−1)
+                    let g = <$bits>::BITS as Count;
+                    let term = if s >= g {
+                        let k = s - g;
+                        let wide = <$wide>::BITS as Count;
+                        let k = if k < wide { k } else { wide - 1 };
+                        $shr(p, k as u32)
                     } else {
-                        p << k
-                    }
-                };
-                a.saturating_add(term)
+                        let k = (g - s) as u32;
+                        let lim = <$wide>::MAX >> k;
+                        if p > lim {
+                            <$wide>::MAX
+                        } else if p < -lim {
+                            <$wide>::MIN
+                        } else {
+                            p << k
+                        }
+                    };
+                    a.saturating_add(term)
+                }
+                raw(a, x.to_bits(), c.mant as $bits, c.shift as Count)
             }
             #[inline(always)]
             fn to_acc(self) -> Self::Acc {
