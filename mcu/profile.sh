@@ -44,8 +44,26 @@ avr)
 *) echo "chip: m0 or avr" >&2; exit 2 ;;
 esac
 python3 - "$elf" "$prof" "$a2l" "$TOP" <<'PY' | tee "$OUT/$CHIP-$IMG.txt"
-import subprocess, sys, collections, os
+import subprocess, sys, collections, os, re, shutil
 elf, prof, a2l, top = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+# Rust's v0 symbol names, which avr-addr2line (binutils 2.26) leaves mangled: demangled by
+# rustfilt or llvm-cxxfilt when either is installed; the typenum parameters of the fixed
+# types shortened to `N` (`fixed::FixedI16<N>`).
+demangler = next((t for t in ("rustfilt", "llvm-cxxfilt") if shutil.which(t)), None)
+def tidy(names):
+    if demangler:
+        out = subprocess.run([demangler], input="\n".join(names) + "\n", capture_output=True,
+                             text=True).stdout.split("\n")
+        if len(out) >= len(names):
+            names = out[:len(names)]
+    tidied = []
+    for n in names:
+        n = re.sub(r"typenum::(bit::B[01]|uint::UTerm)", "N", n)
+        prev = None
+        while prev != n:
+            prev, n = n, re.sub(r"typenum::uint::UInt<[^<>]*>", "N", n)
+        tidied.append(n)
+    return tidied
 rows = [l.split() for l in open(prof)]
 addrs = [r[0] for r in rows]
 out = subprocess.run([a2l, "-e", elf, "-f", "-i", "-C"], input="\n".join(addrs) + "\n",
@@ -61,6 +79,8 @@ for (a, n, c) in rows:
     frames = [(fr[i], fr[i + 1]) for i in range(0, len(fr) - 1, 2)]
     if not frames:
         continue
+    names = tidy([f for f, _ in frames])
+    frames = [(names[i], frames[i][1]) for i in range(len(frames))]
     fn, loc = frames[0]
     loc = loc.split(" ")[0]
     loc = "/".join(loc.split("/")[-2:])
