@@ -17,7 +17,7 @@
 //! compile time in a `const`, on the host when called at run time.
 
 use super::{Format, Scalar};
-use crate::qmath::mul::{mul_i16_i16_i32, mul_i32_i32_i64};
+use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64};
 use crate::qmath::shift::{clz_u32, shr_i32};
 use core::marker::PhantomData;
 
@@ -313,8 +313,10 @@ impl<T: Scalar> Coef<T> {
                     let r = len - 15;
                     ((((n >> (r - 1)) + 1) >> 1) as i32, r) // ≤ 2^15
                 };
-                // |m| ≤ 2^15, |mant| < 2^15: the product fits i32.
-                Self::product_i32(m * self.mant, self.shift as i32 - r)
+                // 0 ≤ m ≤ 2^15 (a u16), |mant| < 2^15 (an i16): the exact product on the
+                // 16 × 16 → 32 kernel (not a 32 × 32 multiply, a library call on AVR).
+                let p = mul_i16_u16_i32(self.mant as i16, m as u16);
+                Self::product_i32(p, self.shift as i32 - r)
             }
             // n < 2^32, |mant| < 2^31: the product fits i64.
             Format::Fixed { bits, .. } => {
