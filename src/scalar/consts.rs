@@ -147,9 +147,9 @@ const fn mant_bits(bits: u32) -> u32 {
 
 /// A multiply coefficient for `T`: for fixed point `mant · 2^−shift` with `|mant|` below
 /// `2^(BITS−1)`, normalized to use the full mantissa, and `shift` at most 126 (smaller
-/// coefficients are zero; the AVR kernels read the shift as a byte); for floats the value's bits (an `f64`'s
-/// high word in `mant`, its low word in `shift`). Two 32-bit words: what a step copies and
-/// compares.
+/// coefficients are zero; the AVR kernels read the shift as a byte); for floats the
+/// value's bits (an `f64`'s high word in `mant`, its low word in `shift`). Two 32-bit
+/// words: what a step copies and compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Coef<T> {
     pub(crate) mant: i32,
@@ -753,7 +753,7 @@ mod tests {
             }
         }
         assert!(made > 10_000, "{made}");
-        // The smallest positive coefficient and its square (which underflows to zero).
+        // The smallest positive coefficient and its fifth power (which underflows to zero).
         let tiny = Coef::<I6F10>::from_ratio(1, u32::MAX).unwrap();
         check(tiny);
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));

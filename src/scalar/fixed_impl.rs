@@ -199,8 +199,8 @@ macro_rules! fixed_scalar {
                 // shift (at most 126) as a `Count` (a byte on AVR).
                 //
                 // On AVR one function takes the narrow parts (a 16-bit format's mantissa
-                // and shift in three bytes, not the eight of a `Coef`): arguments beyond
-                // r18 land in registers that the callee must save.
+                // and shift in three bytes, not the eight of a `Coef`): arguments that do
+                // not fit r18–r25 go to r8–r17, which a callee must save and restore.
                 #[cfg_attr(target_arch = "avr", inline(never))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
                 fn raw(a: $wide, x: $bits, mant: $bits, s: Count) -> $wide {
