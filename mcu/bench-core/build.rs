@@ -115,6 +115,8 @@ fn main() {
         }),
     ];
     for (name, raw, conv) in types {
+        // The 32-bit Q formats read their inputs from IN_WIDE16; their primitive operands
+        // keep their own table.
         if raw != "i32" {
             emit(
                 &mut out,

@@ -8,7 +8,8 @@
 //! firmware must print.
 //!
 //! Timed regions loop over the embedded input sequence ([`N`] samples of BROAD, converted to
-//! each type's raw bits on the host by `build.rs`). Each region of work is preceded by a
+//! each type's raw bits on the host by `build.rs`; for the 32-bit Q formats 16-bit values
+//! that the firmware widens by an exact shift). Each region of work is preceded by a
 //! baseline region of the same shape whose step does nothing: the report subtracts it.
 //! Checksums come from a separate, untimed pass: FNV-1a over the raw bits of every output.
 #![no_std]
