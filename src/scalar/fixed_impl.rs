@@ -134,7 +134,16 @@ macro_rules! fixed_scalar {
                 // largest component of a reading near 1 g is in [1/4, 4).)
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
-                let (s0, s1, s2) = (scaled(b0, shift), scaled(b1, shift), scaled(b2, shift));
+                // A reading whose largest component is in [0.5, 1) (most near 1 g) needs
+                // no shift: skipped where the shift costs more than the test (the same
+                // bits): on AVR (each shift a call) and in the 32-bit formats (64-bit
+                // shifts). On a 32-bit core a 16-bit format's shift is one instruction.
+                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
+                let (s0, s1, s2) = if skip {
+                    (b0, b1, b2)
+                } else {
+                    (scaled(b0, shift), scaled(b1, shift), scaled(b2, shift))
+                };
                 // Each square <= 2^(2F), the sum < 3·2^(2F) + small: after the shift < 3·2^F,
                 // inside the narrow type (F <= BITS − 3).
                 let sum = ($mul(s0, s0) + $mul(s1, s1) + $mul(s2, s2)) >> F::U32;
@@ -148,7 +157,12 @@ macro_rules! fixed_scalar {
                 ];
                 // |v| = sum · rsqrt(sum), scaled back: no second root.
                 let norm = ($mul(sum, r) + (1 << (f - 1))) >> f;
-                let norm = sat::<$bits, $wide>(shl_signed::<$wide>(norm, -shift));
+                let norm = if skip {
+                    norm
+                } else {
+                    shl_signed::<$wide>(norm, -shift)
+                };
+                let norm = sat::<$bits, $wide>(norm);
                 Some((unit, Self::from_bits(norm)))
             }
             fn normalize2(a: Self, b: Self) -> Option<(Self, Self)> {
