@@ -95,29 +95,31 @@ fn main() {
         (x as i16).to_string()
     });
     type Conv = fn(f64) -> String;
-    let types: [(&str, &str, Conv); 7] = [
-        ("F32", "u32", |x| format!("{:#010x}", (x as f32).to_bits())),
-        ("F64", "u64", |x| format!("{:#018x}", x.to_bits())),
-        ("I16F16", "i32", |x| {
+    // Name, raw type, whether the type has an input table of its own (the 32-bit Q formats
+    // read theirs from IN_WIDE16; their primitive operands keep their own table), conversion.
+    let types: [(&str, &str, bool, Conv); 7] = [
+        ("F32", "u32", true, |x| {
+            format!("{:#010x}", (x as f32).to_bits())
+        }),
+        ("F64", "u64", true, |x| format!("{:#018x}", x.to_bits())),
+        ("I16F16", "i32", false, |x| {
             I16F16::saturating_from_num(x).to_bits().to_string()
         }),
-        ("I4F28", "i32", |x| {
+        ("I4F28", "i32", false, |x| {
             I4F28::saturating_from_num(x).to_bits().to_string()
         }),
-        ("I4F12", "i16", |x| {
+        ("I4F12", "i16", true, |x| {
             I4F12::saturating_from_num(x).to_bits().to_string()
         }),
-        ("I8F24", "i32", |x| {
+        ("I8F24", "i32", false, |x| {
             I8F24::saturating_from_num(x).to_bits().to_string()
         }),
-        ("I6F10", "i16", |x| {
+        ("I6F10", "i16", true, |x| {
             I6F10::saturating_from_num(x).to_bits().to_string()
         }),
     ];
-    for (name, raw, conv) in types {
-        // The 32-bit Q formats read their inputs from IN_WIDE16; their primitive operands
-        // keep their own table.
-        if raw != "i32" {
+    for (name, raw, own_inputs, conv) in types {
+        if own_inputs {
             emit(
                 &mut out,
                 &format!("IN_{name}"),

@@ -708,8 +708,27 @@ mod tests {
         fn check<T: Scalar>(c: Coef<T>) {
             assert!(c.shift <= 126, "{c:?}");
         }
+        /// The coefficients of `x` and `num/den` and what the step makes of them; `false`
+        /// when `T` cannot hold either.
+        fn made_from<T: Scalar>(x: f64, num: u32, den: u32, n: u32) -> bool {
+            let (Some(a), Some(b)) = (Coef::<T>::from_f64(x), Coef::<T>::from_ratio(num, den))
+            else {
+                return false;
+            };
+            let made = [
+                a,
+                b,
+                a.times(b),
+                a.times(a).times(a),
+                a.double(),
+                a.min_one(),
+                a.mul_count(n),
+            ];
+            made.into_iter().for_each(check);
+            true
+        }
         let mut seed = 11u64;
-        let mut made = 0;
+        let mut made = [0; 2];
         for _ in 0..20_000 {
             let r = lcg(&mut seed);
             // Values from 2^-140 to 2^20, both signs.
@@ -718,42 +737,11 @@ mod tests {
             let x = if r & 1 == 0 { x } else { -x };
             let (num, den) = ((r >> 7) as u32 | 1, (r >> 23) as u32 | 1);
             let n = (r >> 40) as u32;
-            if let (Some(a), Some(b)) = (
-                Coef::<I6F10>::from_f64(x),
-                Coef::<I6F10>::from_ratio(num, den),
-            ) {
-                for c in [
-                    a,
-                    b,
-                    a.times(b),
-                    a.times(a).times(a),
-                    a.double(),
-                    a.min_one(),
-                    a.mul_count(n),
-                ] {
-                    check(c);
-                }
-                made += 1;
-            }
-            if let (Some(a), Some(b)) = (
-                Coef::<I16F16>::from_f64(x),
-                Coef::<I16F16>::from_ratio(num, den),
-            ) {
-                for c in [
-                    a,
-                    b,
-                    a.times(b),
-                    a.times(a).times(a),
-                    a.double(),
-                    a.min_one(),
-                    a.mul_count(n),
-                ] {
-                    check(c);
-                }
-            }
+            made[0] += made_from::<I6F10>(x, num, den, n) as u32;
+            made[1] += made_from::<I16F16>(x, num, den, n) as u32;
         }
-        assert!(made > 10_000, "{made}");
-        // The smallest positive coefficient and its fifth power (which underflows to zero).
+        assert!(made.iter().all(|&m| m > 10_000), "{made:?}");
+        // A tiny coefficient and its fifth power (which underflows to zero).
         let tiny = Coef::<I6F10>::from_ratio(1, u32::MAX).unwrap();
         check(tiny);
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
