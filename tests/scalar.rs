@@ -150,6 +150,80 @@ fn normalization<T: Scalar>(frac: i32) {
     assert!(T::normalize2(T::ZERO, T::ZERO).is_none());
 }
 
+/// normalize3 and normalize2 on random raw bits of every magnitude (each component's
+/// width drawn from 0 to all the type's bits, so that the scaling shift goes both ways
+/// and the largest component after it may round up to 1.0): unit length, and each
+/// component's distance from the exact direction, within 3 LSB. Measured on these
+/// 200,000 vectors: at most 2.63 LSB in every format (I4F28), above the 2 LSB of the
+/// smooth sweep above because the sum of squares is truncated to the format (a relative
+/// error up to 4 LSB at its smallest, 2^(F−2), half of it in the root); docs/PROPERTIES.md
+/// allows 4. The unit components are formed without saturation: a product beyond the
+/// narrow type would wrap and fail both checks.
+fn normalization_on_raw_bits<T: Scalar>(frac: i32, bits: u32, from: fn(i64) -> T) {
+    let tol = 3.0 * 2f64.powi(-frac);
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut raw = || {
+        let r = next();
+        let width = (r % (bits as u64 + 1)) as u32; // 0..=bits
+        let mag = (r >> 8) & ((1u64 << width.min(bits - 1)) - 1);
+        let v = if r & (1 << 7) != 0 {
+            -(mag as i64)
+        } else {
+            mag as i64
+        };
+        // Now and then the extremes themselves.
+        match r >> 60 {
+            0 => -(1i64 << (bits - 1)),
+            1 => (1i64 << (bits - 1)) - 1,
+            _ => v,
+        }
+    };
+    let (mut n3, mut n2) = (0, 0);
+    for _ in 0..200_000 {
+        let v = [from(raw()), from(raw()), from(raw())];
+        let vf = v.map(T::to_f64);
+        let nf = (vf[0] * vf[0] + vf[1] * vf[1] + vf[2] * vf[2]).sqrt();
+        if let Some((u, _)) = T::normalize3(v) {
+            let uf = u.map(T::to_f64);
+            let len = (uf[0] * uf[0] + uf[1] * uf[1] + uf[2] * uf[2]).sqrt();
+            assert!((len - 1.0).abs() <= tol, "{vf:?}: |u| = {len}");
+            for k in 0..3 {
+                assert!((uf[k] - vf[k] / nf).abs() <= tol, "{vf:?}: {uf:?}");
+            }
+            n3 += 1;
+        } else {
+            assert!(vf == [0.0; 3], "{vf:?}");
+        }
+        let n2f = (vf[0] * vf[0] + vf[1] * vf[1]).sqrt();
+        if let Some((a, b)) = T::normalize2(v[0], v[1]) {
+            let (af, bf) = (a.to_f64(), b.to_f64());
+            let len = (af * af + bf * bf).sqrt();
+            assert!((len - 1.0).abs() <= tol, "{vf:?}: |u| = {len}");
+            assert!((af - vf[0] / n2f).abs() <= tol, "{vf:?}");
+            assert!((bf - vf[1] / n2f).abs() <= tol, "{vf:?}");
+            n2 += 1;
+        } else {
+            assert!(vf[0] == 0.0 && vf[1] == 0.0, "{vf:?}");
+        }
+    }
+    assert!(n3 > 190_000 && n2 > 180_000, "{n3} {n2}");
+}
+
+#[test]
+fn normalization_on_raw_bits_of_every_magnitude() {
+    normalization_on_raw_bits::<I4F12>(12, 16, |b| I4F12::from_bits(b as i16));
+    normalization_on_raw_bits::<I6F10>(10, 16, |b| I6F10::from_bits(b as i16));
+    normalization_on_raw_bits::<I16F16>(16, 32, |b| I16F16::from_bits(b as i32));
+    normalization_on_raw_bits::<I8F24>(24, 32, |b| I8F24::from_bits(b as i32));
+    normalization_on_raw_bits::<I4F28>(28, 32, |b| I4F28::from_bits(b as i32));
+}
+
 #[test]
 fn normalization_is_unit_and_keeps_direction() {
     normalization::<I4F12>(12);

@@ -120,9 +120,13 @@ macro_rules! fixed_scalar {
                 fn scaled(x: $bits, shift: i32) -> $bits {
                     shl_signed::<$wide>(x as $wide, shift) as $bits
                 }
+                // `x·r` rounded to the format, unsaturated: with `|x| <= 2^F` and `r`
+                // at most 2^(F+1) and the root's error of a few LSB (the sum of squares
+                // is at least 2^(F−2), below), it stays near 2^(F+1) at most, inside
+                // the narrow type (F <= BITS − 3).
                 #[inline(always)]
                 fn times_r(x: $bits, r: $bits, f: u32) -> $bits {
-                    sat::<$bits, $wide>(($mul(x, r) + (1 << (f - 1))) >> f)
+                    (($mul(x, r) + (1 << (f - 1))) >> f) as $bits
                 }
                 let [b0, b1, b2] = [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
                 let m = b0.unsigned_abs() | b1.unsigned_abs() | b2.unsigned_abs();
@@ -172,17 +176,25 @@ macro_rules! fixed_scalar {
                     return None;
                 }
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
-                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
-                let (a, b) = (
-                    shl_signed::<$wide>(a as $wide, shift) as $bits,
-                    shl_signed::<$wide>(b as $wide, shift) as $bits,
-                );
-                let sum = ($mul(a, a) + $mul(b, b)) >> F::U32; // < 2.0
+                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands. No
+                // shift needed: skipped where the test costs less (as in normalize3).
+                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
+                let (a, b) = if skip {
+                    (a, b)
+                } else {
+                    (
+                        shl_signed::<$wide>(a as $wide, shift) as $bits,
+                        shl_signed::<$wide>(b as $wide, shift) as $bits,
+                    )
+                };
+                // The sum in [2^(F−2), 2^(F+1)]: r in [0.7, 2]·2^F (and the root's error),
+                // each product near 2^(F+1) at most (as in normalize3: no saturation).
+                let sum = ($mul(a, a) + $mul(b, b)) >> F::U32;
                 let r = $rsqrt(sum as $bits, F::U32);
                 let half = 1 << (F::U32 - 1);
                 Some((
-                    Self::from_bits(sat::<$bits, $wide>(($mul(a, r) + half) >> F::U32)),
-                    Self::from_bits(sat::<$bits, $wide>(($mul(b, r) + half) >> F::U32)),
+                    Self::from_bits((($mul(a, r) + half) >> F::U32) as $bits),
+                    Self::from_bits((($mul(b, r) + half) >> F::U32) as $bits),
                 ))
             }
             #[inline]
