@@ -124,8 +124,16 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
         // y >= 2^15, so y << k >= 2^15 > i16::MAX.
         return i16::MAX;
     }
-    // sh <= 23 - 24/2 = 11.
-    let r = ((y >> (sh - 1) as u32) + 1) >> 1;
+    // sh <= 23 - 24/2 = 11. On AVR (a run-time shift is a loop over the bytes) y < 2^16 is
+    // shifted as a u16, half the work per round; on 32-bit cores the word shift is one
+    // instruction and the narrowing would add one. The same bits.
+    let k = (sh - 1) as u32;
+    let y = if cfg!(target_arch = "avr") {
+        ((y as u16) >> k) as u32
+    } else {
+        y >> k
+    };
+    let r = (y + 1) >> 1;
     if r > i16::MAX as u32 {
         i16::MAX
     } else {
