@@ -188,14 +188,42 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
 }
 
 /// `x` clamped to `[i16::MIN, i16::MAX]`.
+///
+/// Tested as one comparison, whether `x` is its low half sign-extended: on AVR two byte
+/// compares against the extended sign, where two range tests compared four bytes each and
+/// the compiler kept both results as bytes.
 #[inline(always)]
 pub(crate) fn sat_i16(x: i32) -> i16 {
-    if x > i16::MAX as i32 {
-        i16::MAX
-    } else if x < i16::MIN as i32 {
+    let lo = x as i16;
+    if lo as i32 == x {
+        lo
+    } else if x < 0 {
         i16::MIN
     } else {
-        x as i16
+        i16::MAX
+    }
+}
+
+/// `x` clamped to `[i32::MIN, i32::MAX]`: on AVR tested as [`sat_i16`] is; elsewhere by
+/// `try_from` (the one-comparison form cost the Cortex-M0 2–3 % on the 32-bit formats'
+/// rotation and tuned steps, two range tests 2 %).
+#[inline(always)]
+pub(crate) fn sat_i32(x: i64) -> i32 {
+    if cfg!(target_arch = "avr") {
+        let lo = x as i32;
+        if lo as i64 == x {
+            lo
+        } else if x < 0 {
+            i32::MIN
+        } else {
+            i32::MAX
+        }
+    } else {
+        match i32::try_from(x) {
+            Ok(v) => v,
+            Err(_) if x < 0 => i32::MIN,
+            Err(_) => i32::MAX,
+        }
     }
 }
 
@@ -259,6 +287,43 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         *s
+    }
+
+    /// The saturations against `clamp`: every 32-bit value from -2^20 to 2^20 past the
+    /// i16 range, the edges, and random values of every width.
+    #[test]
+    fn saturations_are_clamps() {
+        let check = |x: i64| {
+            let x32 = x as i32;
+            assert_eq!(
+                sat_i16(x32),
+                (x32 as i64).clamp(i16::MIN as i64, i16::MAX as i64) as i16,
+                "{x32}"
+            );
+            assert_eq!(
+                sat_i32(x),
+                x.clamp(i32::MIN as i64, i32::MAX as i64) as i32,
+                "{x}"
+            );
+        };
+        for x in -(1i64 << 20)..=(1 << 20) {
+            check(x);
+        }
+        for x in [
+            i64::MIN,
+            i64::MAX,
+            i32::MIN as i64,
+            i32::MAX as i64,
+            1 << 31,
+            -(1 << 31) - 1,
+        ] {
+            check(x);
+        }
+        let mut s = 7;
+        for _ in 0..200_000 {
+            let r = lcg(&mut s);
+            check((r as i64) >> (r % 64));
+        }
     }
 
     #[test]

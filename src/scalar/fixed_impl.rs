@@ -341,20 +341,24 @@ where
 
 /// Saturates a wide integer into the narrow backing type.
 #[inline(always)]
-fn sat<N, W>(x: W) -> N
-where
-    N: TryFrom<W> + Bounded,
-    W: PartialOrd + Default + Copy,
-{
-    match N::try_from(x) {
-        Ok(v) => v,
-        Err(_) => {
-            if x < W::default() {
-                N::MIN_VALUE
-            } else {
-                N::MAX_VALUE
-            }
-        }
+fn sat<N: Saturate<W>, W>(x: W) -> N {
+    N::saturate(x)
+}
+
+/// A narrow backing type and the saturation of its wide type into it.
+trait Saturate<W> {
+    fn saturate(x: W) -> Self;
+}
+impl Saturate<i32> for i16 {
+    #[inline(always)]
+    fn saturate(x: i32) -> i16 {
+        crate::qmath::mul::sat_i16(x)
+    }
+}
+impl Saturate<i64> for i32 {
+    #[inline(always)]
+    fn saturate(x: i64) -> i32 {
+        crate::qmath::mul::sat_i32(x)
     }
 }
 
@@ -448,20 +452,6 @@ impl RotationKernel for i32 {
         _: impl Fn([i32; 3]) -> Option<[i32; 3]>,
     ) {
     }
-}
-
-/// Integer bounds for saturation.
-trait Bounded {
-    const MIN_VALUE: Self;
-    const MAX_VALUE: Self;
-}
-impl Bounded for i16 {
-    const MIN_VALUE: Self = i16::MIN;
-    const MAX_VALUE: Self = i16::MAX;
-}
-impl Bounded for i32 {
-    const MIN_VALUE: Self = i32::MIN;
-    const MAX_VALUE: Self = i32::MAX;
 }
 
 fixed_scalar!(
