@@ -25,11 +25,28 @@ pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
         let k = k as u8;
         let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
         let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
-        v >> (k & 7)
+        shr_i32_below_8(v, k)
     }
     #[cfg(not(target_arch = "avr"))]
     {
         v >> (k & 31)
+    }
+}
+
+/// `v >> (k & 7)` on AVR: one constant shift per count (straight-line code, where a
+/// run-time count is a loop of about 11 cycles a round), in one function for all callers.
+#[cfg(target_arch = "avr")]
+#[inline(never)]
+fn shr_i32_below_8(v: i32, k: u8) -> i32 {
+    match k & 7 {
+        0 => v,
+        1 => v >> 1,
+        2 => v >> 2,
+        3 => v >> 3,
+        4 => v >> 4,
+        5 => v >> 5,
+        6 => v >> 6,
+        _ => v >> 7,
     }
 }
 
