@@ -103,9 +103,7 @@ fn step<const F: u32>(
         // The vote as a unit vector (within two LSB of one, so that its Q13 difference from
         // `c` fits i16).
         let unit = (1u16 << F) + 2;
-        let a_ok = a[0].unsigned_abs() <= unit
-            && a[1].unsigned_abs() <= unit
-            && a[2].unsigned_abs() <= unit;
+        let a_ok = within_u16(a[0], unit) && within_u16(a[1], unit) && within_u16(a[2], unit);
         let a = if a_ok { Some(copy3(a)) } else { normalize(*a) };
         if let Some(a) = a {
             // w < 1 (s ≥ 15) keeps `c` between the state and the vote.
@@ -156,7 +154,21 @@ fn to_acc(v: [i16; 3]) -> [i32; 3] {
 #[inline(always)]
 fn inside<const F: u32>(c: &[i32; 3]) -> bool {
     let lim = const { unit_range::<F>() };
-    c[0].abs() <= lim && c[1].abs() <= lim && c[2].abs() <= lim
+    within_i32(c[0], lim) && within_i32(c[1], lim) && within_i32(c[2], lim)
+}
+
+/// `|x| <= lim` (`0 <= lim < 2^30`) as one unsigned comparison: `x + lim` lies in
+/// `[0, 2·lim]` exactly then (wrapped beyond, it is at least 2^31), without the
+/// negation and branch of an absolute value.
+#[inline(always)]
+fn within_i32(x: i32, lim: i32) -> bool {
+    (x.wrapping_add(lim) as u32) <= (2 * lim) as u32
+}
+
+/// `|x| <= lim` for an `i16` (`lim < 2^14`), as [`within_i32`].
+#[inline(always)]
+fn within_u16(x: i16, lim: u16) -> bool {
+    (x as u16).wrapping_add(lim) <= 2 * lim
 }
 
 /// `round(c / 2^K)` (`|c| < 2^31 − 2^(K−1)`).
@@ -295,4 +307,39 @@ fn settle<const F: u32>(mut c: [i32; 3]) -> Option<[i32; 3]> {
 #[inline(always)]
 fn newton_one<const F: u32>(c: i32, r: i16, e16: i16) -> i32 {
     c - ((mul(r, e16) + (1 << (14 - F))) >> (15 - F))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one-comparison range tests against `abs`: every `i16` for the vote's limits
+    /// of each format, and for the state's limits every `i32` near them, the extremes and
+    /// a sweep of the whole range.
+    #[test]
+    fn range_tests_are_abs_comparisons() {
+        for lim in [(1u16 << 8) + 2, (1u16 << 10) + 2, (1u16 << 13) + 2, 0, 1] {
+            for x in i16::MIN..=i16::MAX {
+                assert_eq!(within_u16(x, lim), x.unsigned_abs() <= lim, "{x} {lim}");
+            }
+        }
+        let lims = [
+            unit_range::<8>(),
+            unit_range::<10>(),
+            unit_range::<12>(),
+            unit_range::<13>(),
+        ];
+        for lim in lims {
+            let near = (-3..=3).flat_map(|d| [lim + d, -lim + d]);
+            let edges = [i32::MIN, i32::MIN + 1, i32::MAX, i32::MAX - 1, 0, 1, -1];
+            let sweep = (0..100_000).map(|i: i32| i.wrapping_mul(42_949).wrapping_add(i32::MIN));
+            for x in near.chain(edges).chain(sweep) {
+                assert_eq!(
+                    within_i32(x, lim),
+                    x.unsigned_abs() <= lim as u32,
+                    "{x} {lim}"
+                );
+            }
+        }
+    }
 }
