@@ -191,7 +191,8 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
 ///
 /// Tested as one comparison, whether `x` is its low half sign-extended: on AVR two byte
 /// compares against the extended sign, where two range tests compared four bytes each and
-/// the compiler kept both results as bytes.
+/// the compiler kept both results as bytes (on the Cortex-M0 the two forms measured
+/// within a few cycles of each other).
 #[inline(always)]
 pub(crate) fn sat_i16(x: i32) -> i16 {
     let lo = x as i16;

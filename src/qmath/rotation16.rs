@@ -103,7 +103,7 @@ fn step<const F: u32>(
         // The vote as a unit vector (within two LSB of one, so that its Q13 difference from
         // `c` fits i16).
         let unit = (1u16 << F) + 2;
-        let a_ok = within_u16(a[0], unit) && within_u16(a[1], unit) && within_u16(a[2], unit);
+        let a_ok = within_i16(a[0], unit) && within_i16(a[1], unit) && within_i16(a[2], unit);
         let a = if a_ok { Some(copy3(a)) } else { normalize(*a) };
         if let Some(a) = a {
             // w < 1 (s ≥ 15) keeps `c` between the state and the vote.
@@ -167,7 +167,7 @@ fn within_i32(x: i32, lim: i32) -> bool {
 
 /// `|x| <= lim` for an `i16` (`lim < 2^14`), as [`within_i32`].
 #[inline(always)]
-fn within_u16(x: i16, lim: u16) -> bool {
+fn within_i16(x: i16, lim: u16) -> bool {
     (x as u16).wrapping_add(lim) <= 2 * lim
 }
 
@@ -320,7 +320,7 @@ mod tests {
     fn range_tests_are_abs_comparisons() {
         for lim in [(1u16 << 8) + 2, (1u16 << 10) + 2, (1u16 << 13) + 2, 0, 1] {
             for x in i16::MIN..=i16::MAX {
-                assert_eq!(within_u16(x, lim), x.unsigned_abs() <= lim, "{x} {lim}");
+                assert_eq!(within_i16(x, lim), x.unsigned_abs() <= lim, "{x} {lim}");
             }
         }
         let lims = [
