@@ -187,38 +187,48 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
     sat_i16(r)
 }
 
-/// `x` clamped to `[i16::MIN, i16::MAX]`.
-///
-/// Tested as one comparison, whether `x` is its low half sign-extended: on AVR two byte
-/// compares against the extended sign, where two range tests compared four bytes each and
-/// the compiler kept both results as bytes (on the Cortex-M0 the two forms measured
-/// within a few cycles of each other).
-#[inline(always)]
-pub(crate) fn sat_i16(x: i32) -> i16 {
-    let lo = x as i16;
-    if lo as i32 == x {
-        lo
-    } else if x < 0 {
-        i16::MIN
-    } else {
-        i16::MAX
-    }
+/// `fn $name(x: $wide) -> $narrow`: `x` clamped to the narrow type, tested as one
+/// comparison, whether `x` is its low half sign-extended. On AVR that is two (or four)
+/// byte compares against the extended sign, where two range tests compared four (eight)
+/// bytes each and the compiler kept both results as bytes.
+macro_rules! sat_by_sign_extension {
+    ($(#[$doc:meta])* $name:ident, $wide:ty, $narrow:ty) => {
+        $(#[$doc])*
+        #[inline(always)]
+        pub(crate) fn $name(x: $wide) -> $narrow {
+            let lo = x as $narrow;
+            if lo as $wide == x {
+                lo
+            } else if x < 0 {
+                <$narrow>::MIN
+            } else {
+                <$narrow>::MAX
+            }
+        }
+    };
 }
 
-/// `x` clamped to `[i32::MIN, i32::MAX]`: on AVR tested as [`sat_i16`] is; elsewhere by
-/// `try_from` (the one-comparison form cost the Cortex-M0 2–3 % on the 32-bit formats'
+sat_by_sign_extension!(
+    /// `x` clamped to `[i16::MIN, i16::MAX]` (on the Cortex-M0 the same cycles, within a
+    /// few, as two range tests).
+    sat_i16,
+    i32,
+    i16
+);
+sat_by_sign_extension!(
+    /// [`sat_i32`]'s AVR form.
+    sat_i32_by_sign_extension,
+    i64,
+    i32
+);
+
+/// `x` clamped to `[i32::MIN, i32::MAX]`: on AVR [`sat_i32_by_sign_extension`]; elsewhere
+/// by `try_from` (the one-comparison form cost the Cortex-M0 2–3 % on the 32-bit formats'
 /// rotation and tuned steps, two range tests 2 %).
 #[inline(always)]
 pub(crate) fn sat_i32(x: i64) -> i32 {
     if cfg!(target_arch = "avr") {
-        let lo = x as i32;
-        if lo as i64 == x {
-            lo
-        } else if x < 0 {
-            i32::MIN
-        } else {
-            i32::MAX
-        }
+        sat_i32_by_sign_extension(x)
     } else {
         match i32::try_from(x) {
             Ok(v) => v,
@@ -290,7 +300,7 @@ mod tests {
         *s
     }
 
-    /// The saturations against `clamp`: every 32-bit value from -2^20 to 2^20 past the
+    /// The saturations (each form) against `clamp`: every 32-bit value from -2^20 to 2^20 past the
     /// i16 range, the edges, and random values of every width.
     #[test]
     fn saturations_are_clamps() {
@@ -301,11 +311,10 @@ mod tests {
                 (x32 as i64).clamp(i16::MIN as i64, i16::MAX as i64) as i16,
                 "{x32}"
             );
-            assert_eq!(
-                sat_i32(x),
-                x.clamp(i32::MIN as i64, i32::MAX as i64) as i32,
-                "{x}"
-            );
+            // Both forms of `sat_i32`: the host runs only one of them inside it.
+            let want = x.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            assert_eq!(sat_i32(x), want, "{x}");
+            assert_eq!(sat_i32_by_sign_extension(x), want, "{x}");
         };
         for x in -(1i64 << 20)..=(1 << 20) {
             check(x);

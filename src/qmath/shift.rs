@@ -21,11 +21,7 @@ pub(crate) type Count = u32;
 pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
     #[cfg(target_arch = "avr")]
     {
-        // `k` < 32: its low byte, compared and counted in one register.
-        let k = k as u8;
-        let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
-        let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
-        shr_i32_below_8(v, k)
+        shr_i32_by_bytes(v, k as u8)
     }
     #[cfg(not(target_arch = "avr"))]
     {
@@ -33,10 +29,20 @@ pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
     }
 }
 
-/// `v >> (k & 7)` on AVR: one constant shift per count (straight-line code, where a
+/// [`shr_i32`]'s AVR form (compiled everywhere, so that the host tests it): `k` < 32 as
+/// its low byte, compared and counted in one register; whole bytes first.
+#[inline(always)]
+#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
+fn shr_i32_by_bytes(v: i32, k: u8) -> i32 {
+    let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
+    let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
+    shr_i32_below_8(v, k)
+}
+
+/// `v >> (k & 7)`: one constant shift per count (straight-line code, where on AVR a
 /// run-time count is a loop of about 11 cycles a round), in one function for all callers.
-#[cfg(target_arch = "avr")]
-#[inline(never)]
+#[cfg_attr(target_arch = "avr", inline(never))]
+#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
 fn shr_i32_below_8(v: i32, k: u8) -> i32 {
     match k & 7 {
         0 => v,
@@ -221,6 +227,7 @@ mod tests {
             }
             for k in 0..32 {
                 assert_eq!(shr_i32(w, k), w >> k);
+                assert_eq!(shr_i32_by_bytes(w, k as u8), w >> k, "{w} {k}");
             }
         }
         for &v in &[i64::MIN, i64::MAX, -1, 0, 1] {

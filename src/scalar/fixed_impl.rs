@@ -11,8 +11,8 @@ use fixed::{FixedI16, FixedI32};
 /// `$bits` is the backing integer, `$wide` the integer twice as wide (products and the
 /// accumulator, which holds `BITS` guard bits).
 macro_rules! fixed_scalar {
-    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $shr:path, $clz:path,
-     $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path, $shr:path,
+     $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
         where
@@ -66,7 +66,7 @@ macro_rules! fixed_scalar {
                 // half an LSB cannot overflow the wide type.
                 let p = $mul(self.to_bits(), rhs.to_bits());
                 let r = (p + (1 << (F::U32 - 1))) >> F::U32;
-                Self::from_bits(sat::<$bits, $wide>(r))
+                Self::from_bits($sat(r))
             }
             #[inline]
             fn neg_s(self) -> Self {
@@ -86,7 +86,7 @@ macro_rules! fixed_scalar {
                 // type.
                 let p = $mul(a.to_bits(), b.to_bits()) - $mul(c.to_bits(), d.to_bits());
                 let r = (p + (1 << (F::U32 - 1))) >> F::U32;
-                Self::from_bits(sat::<$bits, $wide>(r))
+                Self::from_bits($sat(r))
             }
             #[inline]
             fn dot3(a: [Self; 3], b: [Self; 3]) -> Self {
@@ -98,7 +98,7 @@ macro_rules! fixed_scalar {
                     $mul(x.to_bits(), y.to_bits()) >> (G::U32 - 2)
                 }
                 let p = q(a[0], b[0]) + q(a[1], b[1]) + q(a[2], b[2]);
-                Self::from_bits(sat::<$bits, $wide>((p + 2) >> 2))
+                Self::from_bits($sat((p + 2) >> 2))
             }
             #[inline]
             fn atan2(y: Self, x: Self) -> Self {
@@ -139,10 +139,8 @@ macro_rules! fixed_scalar {
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
                 // A reading whose largest component is in [0.5, 1) (most near 1 g) needs
-                // no shift: skipped where the shift costs more than the test (the same
-                // bits): on AVR (each shift a call) and in the 32-bit formats (64-bit
-                // shifts). On a 32-bit core a 16-bit format's shift is one instruction.
-                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
+                // no shift (see [`skips_zero_shift`]).
+                let skip = skips_zero_shift(<$bits>::BITS) && shift == 0;
                 let (s0, s1, s2) = if skip {
                     (b0, b1, b2)
                 } else {
@@ -166,7 +164,7 @@ macro_rules! fixed_scalar {
                 } else {
                     shl_signed::<$wide>(norm, -shift)
                 };
-                let norm = sat::<$bits, $wide>(norm);
+                let norm = $sat(norm);
                 Some((unit, Self::from_bits(norm)))
             }
             fn normalize2(a: Self, b: Self) -> Option<(Self, Self)> {
@@ -176,9 +174,8 @@ macro_rules! fixed_scalar {
                     return None;
                 }
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
-                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands. No
-                // shift needed: skipped where the test costs less (as in normalize3).
-                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
+                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
+                let skip = skips_zero_shift(<$bits>::BITS) && shift == 0;
                 let (a, b) = if skip {
                     (a, b)
                 } else {
@@ -215,7 +212,7 @@ macro_rules! fixed_scalar {
                 } else {
                     ($shr(p, (s - 1) as u32) + 1) >> 1
                 };
-                Self::from_bits(sat::<$bits, $wide>(r))
+                Self::from_bits($sat(r))
             }
             #[cfg_attr(target_arch = "avr", inline(always))]
             #[cfg_attr(not(target_arch = "avr"), inline)]
@@ -312,6 +309,14 @@ macro_rules! fixed_scalar {
     };
 }
 
+/// Whether `normalize3`/`normalize2` test for a zero scaling shift and skip the shifts
+/// (the same bits): where a shift costs more than the test, on AVR (each run-time shift a
+/// call) and in the 32-bit formats (64-bit shifts). On a 32-bit core a 16-bit format's
+/// shift is one instruction.
+const fn skips_zero_shift(bits: u32) -> bool {
+    cfg!(target_arch = "avr") || bits > 16
+}
+
 /// The shift that brings a magnitude with `lz` leading zeros (in a `bits`-wide
 /// integer) to just below 1.0 in a format with `frac` fractional bits.
 #[inline]
@@ -336,29 +341,6 @@ where
         let k = (-shift) as u32;
         // |x| < 2^(BITS−1) of the narrow type, so adding half cannot overflow.
         (x + (W::from(1) << (k - 1))) >> k
-    }
-}
-
-/// Saturates a wide integer into the narrow backing type.
-#[inline(always)]
-fn sat<N: Saturate<W>, W>(x: W) -> N {
-    N::saturate(x)
-}
-
-/// A narrow backing type and the saturation of its wide type into it.
-trait Saturate<W> {
-    fn saturate(x: W) -> Self;
-}
-impl Saturate<i32> for i16 {
-    #[inline(always)]
-    fn saturate(x: i32) -> i16 {
-        crate::qmath::mul::sat_i16(x)
-    }
-}
-impl Saturate<i64> for i32 {
-    #[inline(always)]
-    fn saturate(x: i64) -> i32 {
-        crate::qmath::mul::sat_i32(x)
     }
 }
 
@@ -462,6 +444,7 @@ fixed_scalar!(
     i32,
     i64,
     crate::qmath::mul::mul_i32_i32_i64,
+    crate::qmath::mul::sat_i32,
     crate::qmath::shift::shr_i64,
     crate::qmath::shift::clz_u32_near,
     crate::qmath::atan2_i32,
@@ -477,6 +460,7 @@ fixed_scalar!(
     i16,
     i32,
     crate::qmath::mul::mul_i16_i16_i32,
+    crate::qmath::mul::sat_i16,
     crate::qmath::shift::shr_i32,
     crate::qmath::shift::clz_u16_near,
     crate::qmath::atan2_i16,
