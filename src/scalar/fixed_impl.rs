@@ -139,8 +139,10 @@ macro_rules! fixed_scalar {
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
                 // |s| <= 2^F (the rounded right shift may reach 1.0): fits the narrow type.
                 // A reading whose largest component is in [0.5, 1) (most near 1 g) needs
-                // no shift (see [`skips_zero_shift`]).
-                let skip = skips_zero_shift(<$bits>::BITS) && shift == 0;
+                // no shift: skipped where the shift costs more than the test (the same
+                // bits): on AVR (each shift a call) and in the 32-bit formats (64-bit
+                // shifts). On a 32-bit core a 16-bit format's shift is one instruction.
+                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
                 let (s0, s1, s2) = if skip {
                     (b0, b1, b2)
                 } else {
@@ -174,8 +176,9 @@ macro_rules! fixed_scalar {
                     return None;
                 }
                 let shift = scale_shift($clz(m, F::U32 - 2) as i32, <$bits>::BITS, F::U32);
-                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands.
-                let skip = skips_zero_shift(<$bits>::BITS) && shift == 0;
+                // |a|, |b| <= 2^F after the shift (as in normalize3): narrow operands; the
+                // zero shift skipped as in normalize3.
+                let skip = (cfg!(target_arch = "avr") || <$bits>::BITS > 16) && shift == 0;
                 let (a, b) = if skip {
                     (a, b)
                 } else {
@@ -307,14 +310,6 @@ macro_rules! fixed_scalar {
             }
         }
     };
-}
-
-/// Whether `normalize3`/`normalize2` test for a zero scaling shift and skip the shifts
-/// (the same bits): where a shift costs more than the test, on AVR (each run-time shift a
-/// call) and in the 32-bit formats (64-bit shifts). On a 32-bit core a 16-bit format's
-/// shift is one instruction.
-const fn skips_zero_shift(bits: u32) -> bool {
-    cfg!(target_arch = "avr") || bits > 16
 }
 
 /// The shift that brings a magnitude with `lz` leading zeros (in a `bits`-wide
