@@ -21,7 +21,22 @@ pub(crate) type Count = u32;
 pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
     #[cfg(target_arch = "avr")]
     {
-        shr_i32_by_bytes(v, k as u8)
+        shr_i32_by_bytes::<false>(v, k as u8)
+    }
+    #[cfg(not(target_arch = "avr"))]
+    {
+        v >> (k & 31)
+    }
+}
+
+/// [`shr_i32`] with its last 0–7 bits inline on AVR, for the accumulator multiply: one
+/// out-of-line function that takes most of a step's run-time shifts, where the call to
+/// the shared tail costs more than a copy of it.
+#[inline(always)]
+pub(crate) fn shr_i32_inline(v: i32, k: u32) -> i32 {
+    #[cfg(target_arch = "avr")]
+    {
+        shr_i32_by_bytes::<true>(v, k as u8)
     }
     #[cfg(not(target_arch = "avr"))]
     {
@@ -30,20 +45,32 @@ pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
 }
 
 /// [`shr_i32`]'s AVR form (compiled everywhere, so that the host tests it): `k` < 32 as
-/// its low byte, compared and counted in one register; whole bytes first.
+/// its low byte, compared and counted in one register; whole bytes first, then the last
+/// bits in the shared [`shr_i32_below_8`] or, with `INLINE`, in place.
 #[inline(always)]
 #[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
-fn shr_i32_by_bytes(v: i32, k: u8) -> i32 {
+fn shr_i32_by_bytes<const INLINE: bool>(v: i32, k: u8) -> i32 {
     let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
     let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
-    shr_i32_below_8(v, k)
+    if INLINE {
+        below_8(v, k)
+    } else {
+        shr_i32_below_8(v, k)
+    }
 }
 
-/// `v >> (k & 7)`: one constant shift per count (straight-line code, where on AVR a
-/// run-time count is a loop of about 11 cycles a round), in one function for all callers.
+/// [`below_8`] in one function for all callers.
 #[cfg_attr(target_arch = "avr", inline(never))]
 #[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
 fn shr_i32_below_8(v: i32, k: u8) -> i32 {
+    below_8(v, k)
+}
+
+/// `v >> (k & 7)`: one constant shift per count (straight-line code, where on AVR a
+/// run-time count is a loop of about 11 cycles a round).
+#[inline(always)]
+#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
+fn below_8(v: i32, k: u8) -> i32 {
     match k & 7 {
         0 => v,
         1 => v >> 1,
@@ -227,7 +254,9 @@ mod tests {
             }
             for k in 0..32 {
                 assert_eq!(shr_i32(w, k), w >> k);
-                assert_eq!(shr_i32_by_bytes(w, k as u8), w >> k, "{w} {k}");
+                assert_eq!(shr_i32_inline(w, k), w >> k);
+                assert_eq!(shr_i32_by_bytes::<false>(w, k as u8), w >> k, "{w} {k}");
+                assert_eq!(shr_i32_by_bytes::<true>(w, k as u8), w >> k, "{w} {k}");
             }
         }
         for &v in &[i64::MIN, i64::MAX, -1, 0, 1] {

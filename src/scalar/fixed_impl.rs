@@ -9,9 +9,12 @@ use fixed::{FixedI16, FixedI32};
 /// Implements [`Scalar`] for a signed fixed-point type of the `fixed` crate.
 ///
 /// `$bits` is the backing integer, `$wide` the integer twice as wide (products and the
-/// accumulator, which holds `BITS` guard bits).
+/// accumulator, which holds `BITS` guard bits). The kernels: `$mul` the widening multiply,
+/// `$sat` the saturation to `$bits`, `$shr` the run-time right shift of `$wide` (and
+/// `$shr_acc` the one the accumulator multiply inlines), `$clz` leading zeros, then the
+/// trig and root kernels.
 macro_rules! fixed_scalar {
-    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path, $shr:path,
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path, $shr:path, $shr_acc:path,
      $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
@@ -236,7 +239,7 @@ macro_rules! fixed_scalar {
                         let k = s - g;
                         let wide = <$wide>::BITS as Count;
                         let k = if k < wide { k } else { wide - 1 };
-                        $shr(p, k as u32)
+                        $shr_acc(p, k as u32)
                     } else {
                         let k = (g - s) as u32;
                         let lim = <$wide>::MAX >> k;
@@ -441,6 +444,7 @@ fixed_scalar!(
     crate::qmath::mul::mul_i32_i32_i64,
     crate::qmath::mul::sat_i32,
     crate::qmath::shift::shr_i64,
+    crate::qmath::shift::shr_i64,
     crate::qmath::shift::clz_u32_near,
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,
@@ -457,6 +461,7 @@ fixed_scalar!(
     crate::qmath::mul::mul_i16_i16_i32,
     crate::qmath::mul::sat_i16,
     crate::qmath::shift::shr_i32,
+    crate::qmath::shift::shr_i32_inline,
     crate::qmath::shift::clz_u16_near,
     crate::qmath::atan2_i16,
     crate::qmath::sin_cos_i16,
