@@ -3,7 +3,8 @@
 #   cortex-m0/  thumbv6m-none-eabi (cortex-m-rt), Q16.16; run in qemu's micro:bit model when
 #               qemu-system-arm is installed (its output must show the canned tilt).
 #   uno/        avr-none, -C target-cpu=atmega328p, Q4.12; must fit the Uno: flash
-#               (text + data) <= 32768 B, SRAM (data + bss) <= 2048 B.
+#               (text + data) <= 32768 B, SRAM (data + bss) <= 2048 B; and must not grow
+#               past uno/committed-size.txt by more than its tolerance.
 # Both: no floating-point routine may be linked (soft-float symbols of compiler_builtins,
 # libgcc or avr-libc).
 # Installs what it needs (rustup target and rust-src; gcc-avr, avr-libc, binutils-avr by apt).
@@ -61,5 +62,17 @@ sram=$((data + bss))
 echo "flash $flash of 32768 B, static SRAM $sram of 2048 B"
 [ "$flash" -le 32768 ] || { echo "!! the Uno image does not fit 32768 B of flash"; exit 1; }
 [ "$sram" -le 2048 ] || { echo "!! the Uno image needs more than 2048 B of SRAM"; exit 1; }
+committed() { awk -v k="$1" '$1 == k { print $2 }' "$UNO/committed-size.txt"; }
+c_flash=$(committed flash_bytes) c_sram=$(committed sram_bytes) tol=$(committed tolerance_bytes)
+echo "committed: flash $c_flash B, static SRAM $c_sram B (tolerance $tol B)"
+if [ "$flash" -gt $((c_flash + tol)) ] || [ "$sram" -gt $((c_sram + tol)) ]; then
+    echo "!! the Uno image grew past uno/committed-size.txt: flash $flash B (committed $c_flash),"
+    echo "!! static SRAM $sram B (committed $c_sram). Find the growth, or update the file"
+    echo "!! with the change that makes it on purpose."
+    exit 1
+fi
+if [ "$flash" -lt $((c_flash - tol)) ] || [ "$sram" -lt $((c_sram - tol)) ]; then
+    echo "note: the Uno image shrank below uno/committed-size.txt; update the file"
+fi
 no_float avr-nm "$UNO_ELF"
 say "ok"
