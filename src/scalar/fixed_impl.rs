@@ -241,17 +241,24 @@ macro_rules! fixed_scalar {
                         let k = if k < wide { k } else { wide - 1 };
                         $shr_acc(p, k as u32)
                     } else {
-                        let k = (g - s) as u32;
-                        let lim = <$wide>::MAX >> k;
-                        if p > lim {
-                            <$wide>::MAX
-                        } else if p < -lim {
-                            <$wide>::MIN
-                        } else {
-                            p << k
-                        }
+                        shl_saturating(p, (g - s) as u32)
                     };
                     a.saturating_add(term)
+                }
+                // A coefficient of 1/4 or more (rare: a weight near one): out of line on
+                // AVR, so that the common path keeps its registers (5 saved, not 8). On
+                // the Cortex-M0 the same form cost up to 2 % (the 32-bit formats).
+                #[cfg_attr(target_arch = "avr", cold, inline(never))]
+                #[cfg_attr(not(target_arch = "avr"), inline(always))]
+                fn shl_saturating(p: $wide, k: u32) -> $wide {
+                    let lim = <$wide>::MAX >> k;
+                    if p > lim {
+                        <$wide>::MAX
+                    } else if p < -lim {
+                        <$wide>::MIN
+                    } else {
+                        p << k
+                    }
                 }
                 raw(a, x.to_bits(), c.mant as $bits, c.shift as Count)
             }
