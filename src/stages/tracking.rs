@@ -328,7 +328,9 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             }
         }
         let slow = map3(self.lpf, T::from_acc);
-        let dev = sub3(slow, self.bias());
+        // The bias rounded once: it moves below only at rest.
+        let bias = self.bias();
+        let dev = sub3(slow, bias);
         let lim = self.rest_rate.get();
         let [d0, d1, d2] = dev;
         let [s0, s1, s2] = slow;
@@ -345,7 +347,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         };
         self.at_rest = still && self.still_q16 >= self.rest_needed_q16;
         self.tilt_at_rest = still && self.still_q16 >= self.rest_needed_q16 / 2;
-        if self.at_rest {
+        let bias = if self.at_rest {
             let [b0, b1, b2] = self.bias;
             self.bias = [
                 T::acc_mul_coef(b0, d0, self.rest_k),
@@ -354,8 +356,11 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             ];
             self.clamp();
             self.rest_done_q16 = self.rest_done_q16.saturating_add(k.dt_q16);
-        }
-        sub3(gyro, self.bias())
+            self.bias()
+        } else {
+            bias
+        };
+        sub3(gyro, bias)
     }
 
     #[cfg_attr(target_arch = "avr", inline(never))]
