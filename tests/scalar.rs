@@ -108,8 +108,9 @@ fn accumulator_products() {
     accumulators(sweep_i32(I4F28::from_bits), 28, 32, 31);
 }
 
-/// normalize3 and normalize2: unit length within 2 LSB and the direction kept,
-/// for vectors across the whole range, including the largest and the smallest.
+/// normalize3 and normalize2: unit length within 2 LSB and the direction kept, for a smooth
+/// sweep of vectors across the whole range, including the largest and the smallest (2 LSB
+/// holds on this sweep; random raw vectors reach 2.63 LSB, the next test).
 fn normalization<T: Scalar>(frac: i32) {
     let lsb = 2f64.powi(-frac);
     let max = max_f64::<T>();
