@@ -140,3 +140,58 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
         r as i16
     }
 }
+
+/// [`rsqrt_i16`] for a sum of squares near one: `x` in `[2^(F−2), 2^(F+2))`, with the bits
+/// of `rsqrt_i16` there (tested); an `x` outside is first clamped into that range. There the
+/// normalization shift has only two values (the parity of the exponent kept), told apart by
+/// one comparison, and every shift is a constant. What `normalize3` and `normalize2` call:
+/// after their scaling the sum of squares is in `[2^(F−2), 3·2^F]`.
+#[inline(always)]
+pub(crate) fn rsqrt_i16_near_one(x: i16, frac: u32) -> i16 {
+    dispatch_i16!(rsqrt_i16_near_one_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i16_near_one_imp<const FRAC: u32>(x: i16) -> i16 {
+    let xu = x.clamp(1 << (FRAC - 2), ((1i32 << (FRAC + 2)) - 1) as i16) as u16;
+    // rsqrt_i16's shift s (leading zeros, less one when the parity differs from FRAC's) is
+    // 16 − F below 2^F and 14 − F from there; its final shift sh = 23 − (s + 3F)/2 is then
+    // 15 − F or 16 − F.
+    let low = xu < 1 << FRAC;
+    // m = x·2^s in [2^14, 2^16): the two cases differ by two bits only (one shared path).
+    let m = (xu << (14 - FRAC)) as u32;
+    let m = if low { m << 2 } else { m };
+    let y = rsqrt_newton16(m, rsqrt_seed(m));
+    let y = rsqrt_newton16(m, y); // Q16, < 2^16
+                                  // y >> (sh − 1), as a u16 (y < 2^16), then rounded by the last bit.
+    let y = (y as u16) >> (14 - FRAC);
+    let y = if low { y } else { y >> 1 } as u32;
+    let r = (y + 1) >> 1;
+    if r > i16::MAX as u32 {
+        i16::MAX
+    } else {
+        r as i16
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The near-one form gives `rsqrt_i16`'s bits on its whole range, for every `frac`, and
+    /// clamps every other `i16` into it.
+    #[test]
+    fn near_one_is_rsqrt_i16() {
+        for frac in 8..=13 {
+            let (lo, hi) = (1i16 << (frac - 2), ((1i32 << (frac + 2)) - 1) as i16);
+            for x in i16::MIN..=i16::MAX {
+                let inside = x.clamp(lo, hi);
+                assert_eq!(
+                    rsqrt_i16_near_one(x, frac),
+                    rsqrt_i16(inside, frac),
+                    "{x} {frac}"
+                );
+            }
+        }
+    }
+}

@@ -12,10 +12,11 @@ use fixed::{FixedI16, FixedI32};
 /// accumulator, which holds `BITS` guard bits). The kernels: `$mul` the widening multiply,
 /// `$sat` the saturation to `$bits`, `$shr` the run-time right shift of `$wide` (and
 /// `$shr_acc` the one the accumulator multiply inlines), `$clz` leading zeros, then the
-/// trig and root kernels.
+/// trig and root kernels (`$rsqrt_unit`: the reciprocal root `normalize3` and `normalize2`
+/// use, for a sum of squares near one).
 macro_rules! fixed_scalar {
     ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path, $shr:path, $shr_acc:path,
-     $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path) => {
+     $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path, $rsqrt_unit:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
         where
@@ -155,7 +156,7 @@ macro_rules! fixed_scalar {
                 // inside the narrow type (F <= BITS − 3).
                 let sum = ($mul(s0, s0) + $mul(s1, s1) + $mul(s2, s2)) >> F::U32;
                 let sum = sum as $bits;
-                let r = $rsqrt(sum, F::U32); // in (0.57, 2]·2^F
+                let r = $rsqrt_unit(sum, F::U32); // in (0.57, 2]·2^F
                 let f = F::U32;
                 let unit = [
                     Self::from_bits(times_r(s0, r, f)),
@@ -193,7 +194,7 @@ macro_rules! fixed_scalar {
                 // The sum in [2^(F−2), 2^(F+1)]: r in [0.7, 2]·2^F (and the root's error),
                 // each product near 2^(F+1) at most (as in normalize3: no saturation).
                 let sum = ($mul(a, a) + $mul(b, b)) >> F::U32;
-                let r = $rsqrt(sum as $bits, F::U32);
+                let r = $rsqrt_unit(sum as $bits, F::U32);
                 let half = 1 << (F::U32 - 1);
                 Some((
                     Self::from_bits((($mul(a, r) + half) >> F::U32) as $bits),
@@ -456,6 +457,7 @@ fixed_scalar!(
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
+    crate::qmath::rsqrt_i32,
     crate::qmath::rsqrt_i32
 );
 fixed_scalar!(
@@ -473,5 +475,6 @@ fixed_scalar!(
     crate::qmath::atan2_i16,
     crate::qmath::sin_cos_i16,
     crate::qmath::sqrt_i16,
-    crate::qmath::rsqrt_i16
+    crate::qmath::rsqrt_i16,
+    crate::qmath::rsqrt_i16_near_one
 );
