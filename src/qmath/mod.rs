@@ -136,8 +136,8 @@ mod sqrt;
 #[doc(hidden)]
 pub use atan2::{__atan2_i16_narrow, __atan2_i16_wide};
 pub use atan2::{atan2_i16, atan2_i32};
-pub(crate) use rsqrt::rsqrt_i16_near_one;
 pub use rsqrt::{rsqrt_i16, rsqrt_i32};
+pub(crate) use rsqrt::{rsqrt_i16_near_one, rsqrt_i32_near_one};
 pub use sincos::{sin_cos_i16, sin_cos_i32};
 pub use sqrt::{sqrt_i16, sqrt_i32};
 

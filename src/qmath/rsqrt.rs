@@ -44,6 +44,31 @@ fn rsqrt_seed(m16: u32) -> u32 {
     RSQRT_SEED_Q16[k] as u32
 }
 
+/// `1/sqrt(m)` in Q31 (< 2^31) for `m = M 2^-30` in `[1, 4)` (`M` in `[2^30, 2^32)`): the
+/// seed, one Newton step in 16-bit precision, two with 32×32 high multiplies. Out of line on
+/// AVR: inlined, the compiler unrolled its loop (1.1 KB more flash for about 2 % of the
+/// 32-bit formats' AVR step).
+#[cfg_attr(target_arch = "avr", inline(never))]
+#[cfg_attr(not(target_arch = "avr"), inline(always))]
+fn rsqrt_newton32(m: u32) -> u32 {
+    let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
+    let mut y = y16 << 15; // Q31, < 2^31
+    let mut k = 0;
+    while k < 2 {
+        // Rounded high products (not floors): the residual e carries no bias.
+        let p = mul_hi_round_u32(y << 1, y << 1); // y^2, Q32 (< 2^32: y < 2^31)
+        let mp = mul_hi_round_u32(m, p); // m y^2, Q30, within 2^-8 of 2^30
+        let e = (1i32 << 30).wrapping_sub(mp as i32); // |e| < 2^23
+        let corr = mul_hi_round_u32(e.unsigned_abs() << 1, y); // y e / 2, Q31
+        y = if e >= 0 { y + corr } else { y - corr };
+        if y > 0x7FFF_FFFF {
+            y = 0x7FFF_FFFF;
+        }
+        k += 1;
+    }
+    y
+}
+
 /// Reciprocal square root on raw Q bits: `1 / sqrt(x)`, saturating at `i32::MAX`.
 ///
 /// - Domain: every bit pattern; `x <= 0 -> i32::MAX`; results above `i32::MAX` (tiny `x`,
@@ -70,21 +95,7 @@ fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
     let lz = crate::qmath::shift::clz_u32(xu); // >= 1
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 }; // s = frac (mod 2)
     let m = xu << s; // [2^30, 2^32), m = M 2^-30 in [1, 4)
-    let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
-    let mut y = y16 << 15; // Q31, < 2^31
-    let mut k = 0;
-    while k < 2 {
-        // Rounded high products (not floors): the residual e carries no bias.
-        let p = mul_hi_round_u32(y << 1, y << 1); // y^2, Q32 (< 2^32: y < 2^31)
-        let mp = mul_hi_round_u32(m, p); // m y^2, Q30, within 2^-8 of 2^30
-        let e = (1i32 << 30).wrapping_sub(mp as i32); // |e| < 2^23
-        let corr = mul_hi_round_u32(e.unsigned_abs() << 1, y); // y e / 2, Q31
-        y = if e >= 0 { y + corr } else { y - corr };
-        if y > 0x7FFF_FFFF {
-            y = 0x7FFF_FFFF;
-        }
-        k += 1;
-    }
+    let y = rsqrt_newton32(m);
     // value = m 2^(30 - s - frac); result = y 2^-31 2^-(30-s-frac)/2 2^frac = y 2^-sh.
     let sh = 46 - ((s + 3 * frac) / 2) as i32;
     if sh <= 0 {
@@ -93,6 +104,52 @@ fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
     }
     // sh <= 46 - 48/2 = 22; the rounded y >> sh <= 2^30.
     (((y >> (sh - 1) as u32) + 1) >> 1) as i32
+}
+
+/// [`rsqrt_i32`] for a sum of squares near one: `x` in `[2^(F−2), 2^(F+2))` (to `i32::MAX`
+/// for F = 29), with the bits of `rsqrt_i32` there (tested); an `x` outside is first clamped
+/// into that range. As [`rsqrt_i16_near_one`]: two normalization shifts told apart by one
+/// comparison, no leading-zero search, every shift a constant.
+///
+/// Taken on AVR only, where it saves the leading-zero search and a run-time shift loop; on
+/// the Cortex-M0 it measured up to 0.4 % slower in I8F24 and I4F28 (and faster in I16F16),
+/// so there `normalize3` calls `rsqrt_i32`.
+#[inline(always)]
+pub(crate) fn rsqrt_i32_near_one(x: i32, frac: u32) -> i32 {
+    if cfg!(target_arch = "avr") {
+        rsqrt_i32_near_one_form(x, frac)
+    } else {
+        rsqrt_i32(x, frac)
+    }
+}
+
+/// [`rsqrt_i32_near_one`]'s AVR form (compiled everywhere, so that the host tests it).
+#[inline(always)]
+fn rsqrt_i32_near_one_form(x: i32, frac: u32) -> i32 {
+    dispatch_i32!(rsqrt_i32_near_one_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i32_near_one_imp<const FRAC: u32>(x: i32) -> i32 {
+    let top = const {
+        let t = (1i64 << (FRAC + 2)) - 1;
+        if t > i32::MAX as i64 {
+            i32::MAX
+        } else {
+            t as i32
+        }
+    };
+    let xu = x.clamp(1 << (FRAC - 2), top) as u32;
+    // rsqrt_i32's shift s is 32 − F below 2^F and 30 − F from there; its final shift
+    // sh = 46 − (s + 3F)/2 is then 30 − F or 31 − F.
+    let low = xu < 1 << FRAC;
+    let m = xu << (30 - FRAC);
+    let m = if low { m << 2 } else { m }; // [2^30, 2^32)
+    let y = rsqrt_newton32(m);
+    // y >> (sh − 1), then rounded by the last bit.
+    let y = y >> (29 - FRAC);
+    let y = if low { y } else { y >> 1 };
+    ((y + 1) >> 1) as i32
 }
 
 /// 16-bit [`rsqrt_i32`]: `1 / sqrt(x)` saturating at `i16::MAX`, `x <= 0 -> i16::MAX`.
@@ -191,6 +248,48 @@ mod tests {
                     rsqrt_i16(inside, frac),
                     "{x} {frac}"
                 );
+            }
+        }
+    }
+
+    /// The same for `rsqrt_i32`'s (AVR) form: every `frac`, the range's ends and 200,000
+    /// values across it, and values outside it.
+    #[test]
+    fn near_one_is_rsqrt_i32() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for frac in 16..=29u32 {
+            let lo = 1i64 << (frac - 2);
+            let hi = ((1i64 << (frac + 2)) - 1).min(i32::MAX as i64);
+            let check = |x: i64| {
+                let x = x.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                let inside = (x as i64).clamp(lo, hi) as i32;
+                assert_eq!(
+                    rsqrt_i32_near_one_form(x, frac),
+                    rsqrt_i32(inside, frac),
+                    "{x} {frac}"
+                );
+                assert_eq!(rsqrt_i32_near_one(inside, frac), rsqrt_i32(inside, frac));
+            };
+            for x in [
+                lo - 1,
+                lo,
+                lo + 1,
+                1 << frac,
+                (1 << frac) - 1,
+                hi - 1,
+                hi,
+                hi + 1,
+            ] {
+                check(x);
+            }
+            for x in [i32::MIN as i64, -1, 0, 1, i32::MAX as i64] {
+                check(x);
+            }
+            for _ in 0..200_000 {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                check(lo + (state % (hi - lo + 1) as u64) as i64);
             }
         }
     }

@@ -458,7 +458,7 @@ fixed_scalar!(
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
     crate::qmath::rsqrt_i32,
-    crate::qmath::rsqrt_i32
+    crate::qmath::rsqrt_i32_near_one
 );
 fixed_scalar!(
     FixedI16,
