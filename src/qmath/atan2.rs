@@ -45,6 +45,31 @@ const fn vectoring_full_iters(frac: u32) -> u32 {
     (frac + 7) / 3
 }
 
+/// Phase one of the vectoring (iterations `i = 1..=k`): a loop, or (`UNROLLED`, on AVR)
+/// written out for the listed `i`, so that each shift is a constant (a run-time shift is a
+/// loop of about 7 to 12 cycles a bit there); `k` is a constant where the format's instance
+/// is inlined. The same bits (tested).
+macro_rules! phase_one {
+    ($unrolled:expr, $k:expr, $i:ident => $body:block, $($n:literal)*) => {
+        if $unrolled {
+            $({
+                let $i: u32 = $n;
+                if $i <= $k $body
+            })*
+        } else {
+            let mut $i: u32 = 1;
+            while $i <= $k {
+                $body
+                $i += 1;
+            }
+        }
+    };
+}
+
+/// Whether the vectoring's phase one is written out: on AVR (see [`phase_one`]); on the
+/// Cortex-M0 a shift by any amount is one cycle.
+const UNROLL: bool = cfg!(target_arch = "avr");
+
 /// Vectoring CORDIC in `u32`: `x` in [2^30, 2^31], `0 <= y <= x`. Returns atan(y/x) in Q32
 /// modulo 2^32 (true value in [-2^-(n+1), pi/4 + 2^-(n+1)]). `k <= 12` full iterations,
 /// `n <= 31` in all.
@@ -54,12 +79,11 @@ const fn vectoring_full_iters(frac: u32) -> u32 {
 /// below 2^-k), the angles are 2^-i, so the steps are a non-restoring division producing
 /// one quotient bit each, in `i32` on W = w/4 (|W| <= X = x/4 < 2^30, so 2W fits).
 #[inline(always)]
-fn vectoring_u32(mut x: u32, y: u32, k: u32, n: u32) -> u32 {
+fn vectoring_u32<const UNROLLED: bool>(mut x: u32, y: u32, k: u32, n: u32) -> u32 {
     let mut m = y;
     let mut neg: u32 = 0; // all ones while w_i < 0
     let mut z: u32 = 0;
-    let mut i = 1;
-    while i <= k {
+    phase_one!(UNROLLED, k, i => {
         let a = ATAN_Q32[i as usize];
         z = z.wrapping_add((a ^ neg).wrapping_sub(neg)); // z +- a (mod 2^32)
         let x_old = x;
@@ -73,8 +97,8 @@ fn vectoring_u32(mut x: u32, y: u32, k: u32, n: u32) -> u32 {
         let d = m.wrapping_sub(rest);
         m = (d ^ flip).wrapping_sub(flip);
         neg ^= flip;
-        i += 1;
-    }
+    }, 1 2 3 4 5 6 7 8 9 10 11 12);
+    let mut i = k + 1;
     // Phase 2: W = +-m/4, X = x/4 < 2^30; quotient bits b_i = (W_i >= 0).
     let xs = (x >> 2) as i32;
     let ms = (m >> 2) as i32;
@@ -101,12 +125,11 @@ fn vectoring_u32(mut x: u32, y: u32, k: u32, n: u32) -> u32 {
 /// growth and table, still in magnitude/sign form). Angle in Q32 modulo 2^32. `k <= 6`,
 /// `n <= 15`.
 #[inline(always)]
-fn vectoring_u16(mut x: u16, y: u16, k: u32, n: u32) -> u32 {
+fn vectoring_u16<const UNROLLED: bool>(mut x: u16, y: u16, k: u32, n: u32) -> u32 {
     let mut m = y;
     let mut neg: u16 = 0;
     let mut z: u32 = 0;
-    let mut i = 1;
-    while i <= k {
+    phase_one!(UNROLLED, k, i => {
         let a = ATAN_Q32[i as usize];
         let n32 = neg as i16 as i32 as u32;
         z = z.wrapping_add((a ^ n32).wrapping_sub(n32));
@@ -118,8 +141,8 @@ fn vectoring_u16(mut x: u16, y: u16, k: u32, n: u32) -> u32 {
         let d = m.wrapping_sub(rest);
         m = (d ^ flip).wrapping_sub(flip);
         neg ^= flip;
-        i += 1;
-    }
+    }, 1 2 3 4 5 6);
+    let mut i = k + 1;
     // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4).
     let mut q: u32 = 0;
     while i <= n {
@@ -186,7 +209,7 @@ fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
         FRAC_PI_4_Q32
     } else {
         let s = crate::qmath::shift::clz_u32(hi).saturating_sub(1);
-        octant_q32(vectoring_u32(
+        octant_q32(vectoring_u32::<UNROLL>(
             hi << s,
             lo << s,
             vectoring_full_iters(frac),
@@ -285,14 +308,14 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
         let k = vectoring_full_iters(frac);
         let z = if WIDE {
             // hi << s in [2^14, 2^15], so << 16 gives the [2^30, 2^31] of `vectoring_u32`.
-            vectoring_u32(
+            vectoring_u32::<UNROLL>(
                 ((hi << s) as u32) << 16,
                 ((lo << s) as u32) << 16,
                 k,
                 frac + 2,
             )
         } else {
-            vectoring_u16(hi << s, lo << s, k, frac + 2)
+            vectoring_u16::<UNROLL>(hi << s, lo << s, k, frac + 2)
         };
         // Q32 -> Q29 rounded, in u32; a residual below zero (z wrapped near 2^32, at most
         // 2^-(frac+3) rad) reads as 0, the true angle being >= 0.
@@ -316,5 +339,49 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
         -r
     } else {
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Phase one written out gives the loop's bits, in both widths, for every format's
+    /// iteration counts and inputs across their ranges.
+    #[test]
+    fn unrolled_vectoring_is_the_loop() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for frac in 16..=29 {
+            let (k, n) = (vectoring_full_iters(frac), frac + 2);
+            for _ in 0..20_000 {
+                // x in [2^30, 2^31], 0 <= y <= x.
+                let x = (1u32 << 30) + (next() % ((1 << 30) + 1)) as u32;
+                let y = (next() % (x as u64 + 1)) as u32;
+                assert_eq!(
+                    vectoring_u32::<true>(x, y, k, n),
+                    vectoring_u32::<false>(x, y, k, n),
+                    "{x} {y} {frac}"
+                );
+            }
+        }
+        for frac in 8..=13 {
+            let (k, n) = (vectoring_full_iters(frac), frac + 2);
+            // x in [2^14, 2^15], every y in 0..=x for a sweep of x.
+            for x in ((1u16 << 14)..=(1u16 << 15)).step_by(97) {
+                for y in (0..=x).step_by(13) {
+                    assert_eq!(
+                        vectoring_u16::<true>(x, y, k, n),
+                        vectoring_u16::<false>(x, y, k, n),
+                        "{x} {y} {frac}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -132,32 +132,60 @@ const fn rotation_iters(frac: u32) -> u32 {
 /// then the first-order rotation by the residual angle (two 32x32 high multiplies) in place
 /// of the remaining iterations. Returns (sin, cos) of `z` in Q30.
 /// |x|, |y| <= |v| <= 2^30 (1 + 2^-20), far from 2^31.
+///
+/// On AVR the iterations are written out ([`rotate_q30_with`]), so that every shift is a
+/// constant: a run-time shift is a loop of about 12 cycles a bit there. Elsewhere a loop
+/// (the Cortex-M0 shifts by any amount in one cycle; written out it measured slower).
 #[inline(always)]
-fn rotate_q30(mut z: i32, k: u32) -> (i32, i32) {
+fn rotate_q30(z: i32, k: u32) -> (i32, i32) {
+    rotate_q30_with::<{ cfg!(target_arch = "avr") }>(z, k)
+}
+
+/// [`rotate_q30`], the iterations in a loop or (`UNROLLED`) written out, with `k` a
+/// constant where the format's instance is inlined. The same bits (tested).
+#[inline(always)]
+fn rotate_q30_with<const UNROLLED: bool>(mut z: i32, k: u32) -> (i32, i32) {
     let mut x = INV_GAIN_Q30[k as usize];
     let mut y: i32 = 0;
-    let mut i = 0;
-    while i < k {
-        let dx = step_i32(y, i);
-        let dy = step_i32(x, i);
-        let a = if i < 11 {
-            ATAN_Q31[i as usize]
-        } else {
-            1i32 << (31 - i)
-        };
-        // |z| stays <= pi/4 + 2^-14: each step moves it towards 0 by a <= pi/4.
-        // Branch-free: s = -1 when z < 0, and (v ^ s) - s = -v then (|v| < 2^31).
-        let s = z >> 31;
-        x -= (dx ^ s) - s;
-        y += (dy ^ s) - s;
-        z -= (a ^ s) - s;
-        i += 1;
+    if UNROLLED {
+        macro_rules! steps {
+            ($($i:literal)*) => {$(
+                if $i < k {
+                    rotation_step(&mut x, &mut y, &mut z, $i);
+                }
+            )*};
+        }
+        steps!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22);
+    } else {
+        let mut i = 0;
+        while i < k {
+            rotation_step(&mut x, &mut y, &mut z, i);
+            i += 1;
+        }
     }
     // Residual |z| < 2^-(k-1): rotate by it to first order, x -= y z, y += x z (Q30 * Q31
     // >> 31 = Q30; each product is below 2^30 2^-(k-1)).
     let dx = mul_q31(y, z);
     let dy = mul_q31(x, z);
     (y + dy, x - dx)
+}
+
+/// CORDIC iteration `i` of [`rotate_q30`].
+#[inline(always)]
+fn rotation_step(x: &mut i32, y: &mut i32, z: &mut i32, i: u32) {
+    let dx = step_i32(*y, i);
+    let dy = step_i32(*x, i);
+    let a = if i < 11 {
+        ATAN_Q31[i as usize]
+    } else {
+        1i32 << (31 - i)
+    };
+    // |z| stays <= pi/4 + 2^-14: each step moves it towards 0 by a <= pi/4.
+    // Branch-free: s = -1 when z < 0, and (v ^ s) - s = -v then (|v| < 2^31).
+    let s = *z >> 31;
+    *x -= (dx ^ s) - s;
+    *y += (dy ^ s) - s;
+    *z -= (a ^ s) - s;
 }
 
 /// CORDIC rotation on `i64`: state Q62, angle Q62, `k` in 13..=17 iterations, then the
@@ -292,5 +320,31 @@ fn sin_cos_i16_imp<const FRAC: u32>(angle: i16) -> (i16, i16) {
         (-s, c)
     } else {
         (s, c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rotation written out gives the loop's bits, for every iteration count and
+    /// angles across the reduced range.
+    #[test]
+    fn unrolled_rotation_is_the_loop() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for k in 1..=23 {
+            for _ in 0..20_000 {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                // |z| <= 0.8 in Q31.
+                let z = ((state >> 32) as i32) / 5 * 4;
+                assert_eq!(
+                    rotate_q30_with::<true>(z, k),
+                    rotate_q30_with::<false>(z, k),
+                    "{z} {k}"
+                );
+            }
+        }
     }
 }

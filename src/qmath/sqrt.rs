@@ -83,10 +83,61 @@ pub fn sqrt_i16(x: i16, frac: u32) -> i16 {
 
 #[inline]
 fn sqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
-    let frac = FRAC;
     if x <= 0 {
         return 0;
     }
     // x < 2^15, frac <= 13: n < 2^28, root <= 2^14.
-    sqrt_shifted(x as u32, frac) as i16
+    sqrt_shifted_u16(x as u16, FRAC) as i16
+}
+
+/// [`sqrt_shifted`] for `x < 2^15`, with its bits (tested): every pair of the 16-bit `x` is
+/// fed from the top, its leading zero pairs too (they leave the root and the remainder at
+/// zero), so that no leading-zero count and no run-time shift is needed; then the zero
+/// pairs of `2^frac`. At most 8 + 6 pairs: the remainder stays below 2^15.
+#[inline(always)]
+fn sqrt_shifted_u16(x: u16, frac: u32) -> u32 {
+    // n = x 2^frac = xx 2^(2 zp) with the pairs aligned: odd frac moves one bit into xx.
+    let (xx, zp) = if frac & 1 == 0 {
+        (x as u32, frac / 2)
+    } else {
+        ((x as u32) << 1, (frac - 1) / 2) // x < 2^15
+    };
+    let mut xx = xx << 16; // the 8 pairs at the top
+    let mut rem: u32 = 0;
+    let mut root: u32 = 0;
+    let mut k = 0;
+    while k < 8 + zp {
+        let pair = xx >> 30;
+        xx <<= 2;
+        rem = (rem << 2) | pair;
+        let t = (root << 2) | 1;
+        let take = 0u32.wrapping_sub((rem >= t) as u32); // all ones when rem >= t
+        rem -= t & take;
+        root = (root << 1) | (take & 1);
+        k += 1;
+    }
+    if rem > root {
+        root + 1
+    } else {
+        root
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 16-bit form gives the general one's bits for every positive `i16` and `frac`.
+    #[test]
+    fn sqrt_shifted_u16_is_sqrt_shifted() {
+        for frac in 8..=13 {
+            for x in 1..=i16::MAX as u16 {
+                assert_eq!(
+                    sqrt_shifted_u16(x, frac),
+                    sqrt_shifted(x as u32, frac),
+                    "{x} {frac}"
+                );
+            }
+        }
+    }
 }
