@@ -190,6 +190,12 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
     } else {
         y >> k
     };
+    half_up_i16(y)
+}
+
+/// `(y + 1) / 2`, the last bit of a shift rounded, saturated at `i16::MAX`.
+#[inline(always)]
+fn half_up_i16(y: u32) -> i16 {
     let r = (y + 1) >> 1;
     if r > i16::MAX as u32 {
         i16::MAX
@@ -220,15 +226,10 @@ fn rsqrt_i16_near_one_imp<const FRAC: u32>(x: i16) -> i16 {
     let m = if low { m << 2 } else { m };
     let y = rsqrt_newton16(m, rsqrt_seed(m));
     let y = rsqrt_newton16(m, y); // Q16, < 2^16
-                                  // y >> (sh − 1), as a u16 (y < 2^16), then rounded by the last bit.
+
+    // y >> (sh − 1), as a u16 (y < 2^16), then rounded by the last bit.
     let y = (y as u16) >> (14 - FRAC);
-    let y = if low { y } else { y >> 1 } as u32;
-    let r = (y + 1) >> 1;
-    if r > i16::MAX as u32 {
-        i16::MAX
-    } else {
-        r as i16
-    }
+    half_up_i16(if low { y } else { y >> 1 } as u32)
 }
 
 #[cfg(test)]

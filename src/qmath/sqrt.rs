@@ -25,13 +25,8 @@ fn sqrt_shifted(x: u32, frac: u32) -> u32 {
     let mut root: u32 = 0;
     let mut k = 0;
     while k < narrow {
-        let pair = xx >> 30;
+        (rem, root) = root_digit(rem, root, xx >> 30);
         xx <<= 2;
-        rem = (rem << 2) | pair;
-        let t = (root << 2) | 1;
-        let take = 0u32.wrapping_sub((rem >= t) as u32); // all ones when rem >= t
-        rem -= t & take;
-        root = (root << 1) | (take & 1);
         k += 1;
     }
     if narrow == total {
@@ -49,6 +44,16 @@ fn sqrt_shifted(x: u32, frac: u32) -> u32 {
         k += 1;
     }
     (if rem > root { root + 1 } else { root }) as u32 // root <= 2^30
+}
+
+/// One digit of the root: the next `pair` of input bits into the remainder, and the root's
+/// next bit (1 when `4·root + 1` can be taken from the remainder).
+#[inline(always)]
+fn root_digit(rem: u32, root: u32, pair: u32) -> (u32, u32) {
+    let rem = (rem << 2) | pair;
+    let t = (root << 2) | 1;
+    let take = 0u32.wrapping_sub((rem >= t) as u32); // all ones when rem >= t
+    (rem - (t & take), (root << 1) | (take & 1))
 }
 
 /// Square root on raw Q bits, correctly rounded (error ≤ 0.5 LSB, [`bounds::SQRT_I32`]).
@@ -107,13 +112,8 @@ fn sqrt_shifted_u16(x: u16, frac: u32) -> u32 {
     let mut root: u32 = 0;
     let mut k = 0;
     while k < 8 + zp {
-        let pair = xx >> 30;
+        (rem, root) = root_digit(rem, root, xx >> 30);
         xx <<= 2;
-        rem = (rem << 2) | pair;
-        let t = (root << 2) | 1;
-        let take = 0u32.wrapping_sub((rem >= t) as u32); // all ones when rem >= t
-        rem -= t & take;
-        root = (root << 1) | (take & 1);
         k += 1;
     }
     if rem > root {
