@@ -15,8 +15,9 @@ use fixed::{FixedI16, FixedI32};
 /// trig and root kernels (`$rsqrt_unit`: the reciprocal root `normalize3` and `normalize2`
 /// use, for a sum of squares near one).
 macro_rules! fixed_scalar {
-    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path, $shr:path, $shr_acc:path,
-     $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path, $rsqrt_unit:path) => {
+    ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path,
+     $shr:path, $shr_acc:path, $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path,
+     $rsqrt_unit:path) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
         where
