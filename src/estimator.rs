@@ -357,6 +357,7 @@ where
     /// * a gyro rate NaN or infinite: `Rgyro = Rest(n−1)`, and the previous
     ///   rates and the bias are kept;
     /// * the first valid accelerometer sample sets `Rest = Racc / |Racc|`.
+    #[cfg_attr(target_arch = "avr", optimize(speed))] // see the crate root
     pub fn update(&mut self, accel: [T; 3], gyro: [T; 3], dt: TimeStep<T>) -> Output<T> {
         let acc = T::normalize3(accel);
         let [gx, gy, gz] = gyro;

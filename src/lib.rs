@@ -45,6 +45,12 @@
 // Inline asm on AVR is an unstable compiler feature (the AVR build already uses the unstable
 // `-Z build-std`).
 #![cfg_attr(target_arch = "avr", feature(asm_experimental_arch))]
+// On AVR (a nightly target: the asm feature above) the step is optimized for speed in an
+// image built for size (opt-level "z", which keeps every 16-bit image within the
+// ATmega328P's flash): `Estimator::update` alone. Measured: 0.3–4.5 % fewer cycles in the
+// 16-bit formats for −52 to +562 B of flash, 0.2–0.9 % in I16F16 for 0.5–0.9 KB (the same
+// attribute on `normalize3` and the accumulator multiply cost more flash than it saved).
+#![cfg_attr(target_arch = "avr", feature(optimize_attribute))]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 /// The `fixed` crate this version is built with, so its types can be named
