@@ -2,7 +2,7 @@
 
 #[cfg(doc)]
 use super::bounds; // the error bounds the documentation links to
-use super::{q64_round, rshr_i32, rshr_i64, ATAN_Q64};
+use super::{q64_round, rshr_i32, rshr_i64, ATAN_Q64, UNROLL};
 
 /// `atan(2^-i)` in Q32 (`u32`), i = 0..=12 (from i = 11 on it is exactly `2^(32-i)`).
 const ATAN_Q32: [u32; 13] = {
@@ -45,31 +45,6 @@ const fn vectoring_full_iters(frac: u32) -> u32 {
     (frac + 7) / 3
 }
 
-/// Phase one of the vectoring (iterations `i = 1..=k`): a loop, or (`UNROLLED`, on AVR)
-/// written out for the listed `i`, so that each shift is a constant (a run-time shift is a
-/// loop of about 7 to 12 cycles a bit there); `k` is a constant where the format's instance
-/// is inlined. The same bits (tested).
-macro_rules! phase_one {
-    ($unrolled:expr, $k:expr, $i:ident => $body:block, $($n:literal)*) => {
-        if $unrolled {
-            $({
-                let $i: u32 = $n;
-                if $i <= $k $body
-            })*
-        } else {
-            let mut $i: u32 = 1;
-            while $i <= $k {
-                $body
-                $i += 1;
-            }
-        }
-    };
-}
-
-/// Whether the vectoring's phase one is written out: on AVR (see [`phase_one`]); on the
-/// Cortex-M0 a shift by any amount is one cycle.
-const UNROLL: bool = cfg!(target_arch = "avr");
-
 /// Vectoring CORDIC in `u32`: `x` in [2^30, 2^31], `0 <= y <= x`. Returns atan(y/x) in Q32
 /// modulo 2^32 (true value in [-2^-(n+1), pi/4 + 2^-(n+1)]). `k <= 12` full iterations,
 /// `n <= 31` in all.
@@ -83,7 +58,8 @@ fn vectoring_u32<const UNROLLED: bool>(mut x: u32, y: u32, k: u32, n: u32) -> u3
     let mut m = y;
     let mut neg: u32 = 0; // all ones while w_i < 0
     let mut z: u32 = 0;
-    phase_one!(UNROLLED, k, i => {
+    // Phase 1, written out on AVR (`steps!`).
+    steps!(UNROLLED, i in 1..k + 1 => {
         let a = ATAN_Q32[i as usize];
         z = z.wrapping_add((a ^ neg).wrapping_sub(neg)); // z +- a (mod 2^32)
         let x_old = x;
@@ -97,7 +73,7 @@ fn vectoring_u32<const UNROLLED: bool>(mut x: u32, y: u32, k: u32, n: u32) -> u3
         let d = m.wrapping_sub(rest);
         m = (d ^ flip).wrapping_sub(flip);
         neg ^= flip;
-    }, 1 2 3 4 5 6 7 8 9 10 11 12);
+    }, [1 2 3 4 5 6 7 8 9 10 11 12]);
     let mut i = k + 1;
     // Phase 2: W = +-m/4, X = x/4 < 2^30; quotient bits b_i = (W_i >= 0).
     let xs = (x >> 2) as i32;
@@ -129,7 +105,8 @@ fn vectoring_u16<const UNROLLED: bool>(mut x: u16, y: u16, k: u32, n: u32) -> u3
     let mut m = y;
     let mut neg: u16 = 0;
     let mut z: u32 = 0;
-    phase_one!(UNROLLED, k, i => {
+    // Phase 1, written out on AVR (`steps!`).
+    steps!(UNROLLED, i in 1..k + 1 => {
         let a = ATAN_Q32[i as usize];
         let n32 = neg as i16 as i32 as u32;
         z = z.wrapping_add((a ^ n32).wrapping_sub(n32));
@@ -141,7 +118,7 @@ fn vectoring_u16<const UNROLLED: bool>(mut x: u16, y: u16, k: u32, n: u32) -> u3
         let d = m.wrapping_sub(rest);
         m = (d ^ flip).wrapping_sub(flip);
         neg ^= flip;
-    }, 1 2 3 4 5 6);
+    }, [1 2 3 4 5 6]);
     let mut i = k + 1;
     // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4).
     let mut q: u32 = 0;

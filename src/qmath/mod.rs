@@ -124,6 +124,32 @@ macro_rules! dispatch_i16 {
     };
 }
 
+/// Whether the kernels' iterations are written out (`steps!`): on AVR, where a shift by a
+/// run-time amount is a loop of about 7 to 12 cycles a bit; on the 32-bit cores a shift by
+/// any amount is one instruction, and written out the kernels measured no faster.
+const UNROLL: bool = cfg!(target_arch = "avr");
+
+/// Iterations `i` in `lo..hi` (`hi` a constant where the format's instance is inlined): a
+/// loop, or with `$unrolled` one copy per listed `i` (the list starts at `lo` and covers
+/// every `hi` the kernel takes), so that every shift by `i` is a constant. The same bits
+/// either way (each kernel tests its two forms against each other).
+macro_rules! steps {
+    ($unrolled:expr, $i:ident in $lo:literal..$hi:expr => $body:block, [$($n:literal)*]) => {
+        if $unrolled {
+            $({
+                let $i: u32 = $n;
+                if $i < $hi $body
+            })*
+        } else {
+            let mut $i: u32 = $lo;
+            while $i < $hi {
+                $body
+                $i += 1;
+            }
+        }
+    };
+}
+
 // The kernels, one file each (declared after the dispatch macros, which they use).
 mod atan2;
 pub(crate) mod rotation16;

@@ -300,8 +300,8 @@ mod tests {
         *s
     }
 
-    /// The saturations (each form) against `clamp`: every 32-bit value from -2^20 to 2^20 past the
-    /// i16 range, the edges, and random values of every width.
+    /// The saturations (each form) against `clamp`: every 32-bit value from -2^20 to 2^20
+    /// past the i16 range, the edges, and random values of every width.
     #[test]
     fn saturations_are_clamps() {
         let check = |x: i64| {

@@ -175,7 +175,8 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
     let m = ((xu << s) as u32) & 0xFFFF; // [2^14, 2^16), m = M 2^-14 in [1, 4)
     let y = rsqrt_newton16(m, rsqrt_seed(m));
     let y = rsqrt_newton16(m, y); // Q16, < 2^16
-                                  // value = m 2^(14 - s - frac); result = y 2^-16 2^-(14-s-frac)/2 2^frac = y 2^-sh.
+
+    // value = m 2^(14 - s - frac); result = y 2^-16 2^-(14-s-frac)/2 2^frac = y 2^-sh.
     let sh = 23 - ((s + 3 * frac) / 2) as i32;
     if sh <= 0 {
         // y >= 2^15, so y << k >= 2^15 > i16::MAX.

@@ -19,14 +19,7 @@ pub(crate) type Count = u32;
 /// `v >> k` (floor), `k` in `0..=31`.
 #[inline(always)]
 pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
-    #[cfg(target_arch = "avr")]
-    {
-        shr_i32_by_bytes::<false>(v, k as u8)
-    }
-    #[cfg(not(target_arch = "avr"))]
-    {
-        v >> (k & 31)
-    }
+    shr_i32_as::<false>(v, k)
 }
 
 /// [`shr_i32`] with its last 0–7 bits inline on AVR, for the accumulator multiply: one
@@ -34,12 +27,15 @@ pub(crate) fn shr_i32(v: i32, k: u32) -> i32 {
 /// the shared tail costs more than a copy of it.
 #[inline(always)]
 pub(crate) fn shr_i32_inline(v: i32, k: u32) -> i32 {
-    #[cfg(target_arch = "avr")]
-    {
-        shr_i32_by_bytes::<true>(v, k as u8)
-    }
-    #[cfg(not(target_arch = "avr"))]
-    {
+    shr_i32_as::<true>(v, k)
+}
+
+/// The plain shift, or on AVR [`shr_i32_by_bytes`] (`INLINE`: its last bits in place).
+#[inline(always)]
+fn shr_i32_as<const INLINE: bool>(v: i32, k: u32) -> i32 {
+    if cfg!(target_arch = "avr") {
+        shr_i32_by_bytes::<INLINE>(v, k as u8)
+    } else {
         v >> (k & 31)
     }
 }
@@ -48,7 +44,6 @@ pub(crate) fn shr_i32_inline(v: i32, k: u32) -> i32 {
 /// its low byte, compared and counted in one register; whole bytes first, then the last
 /// bits in the shared [`shr_i32_below_8`] or, with `INLINE`, in place.
 #[inline(always)]
-#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
 fn shr_i32_by_bytes<const INLINE: bool>(v: i32, k: u8) -> i32 {
     let (v, k) = if k >= 16 { (v >> 16, k - 16) } else { (v, k) };
     let (v, k) = if k >= 8 { (v >> 8, k - 8) } else { (v, k) };
@@ -61,7 +56,6 @@ fn shr_i32_by_bytes<const INLINE: bool>(v: i32, k: u8) -> i32 {
 
 /// [`below_8`] in one function for all callers.
 #[cfg_attr(target_arch = "avr", inline(never))]
-#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
 fn shr_i32_below_8(v: i32, k: u8) -> i32 {
     below_8(v, k)
 }
@@ -69,7 +63,6 @@ fn shr_i32_below_8(v: i32, k: u8) -> i32 {
 /// `v >> (k & 7)`: one constant shift per count (straight-line code, where on AVR a
 /// run-time count is a loop of about 11 cycles a round).
 #[inline(always)]
-#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
 fn below_8(v: i32, k: u8) -> i32 {
     match k & 7 {
         0 => v,

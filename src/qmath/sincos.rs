@@ -2,7 +2,7 @@
 
 #[cfg(doc)]
 use super::bounds; // the error bounds the documentation links to
-use super::{mul_hi_u32, q64_round, rshr_i32, rshr_i64, ATAN_Q64};
+use super::{mul_hi_u32, q64_round, rshr_i32, rshr_i64, ATAN_Q64, UNROLL};
 
 /// `atan(2^-i)` in Q31 (`i32`), i = 0..=10; for i >= 11 it is exactly `2^(31-i)`.
 const ATAN_Q31: [i32; 11] = {
@@ -133,12 +133,11 @@ const fn rotation_iters(frac: u32) -> u32 {
 /// of the remaining iterations. Returns (sin, cos) of `z` in Q30.
 /// |x|, |y| <= |v| <= 2^30 (1 + 2^-20), far from 2^31.
 ///
-/// On AVR the iterations are written out ([`rotate_q30_with`]), so that every shift is a
-/// constant: a run-time shift is a loop of about 12 cycles a bit there. Elsewhere a loop
-/// (the Cortex-M0 shifts by any amount in one cycle; written out it measured slower).
+/// On AVR the iterations are written out (`steps!`); elsewhere a loop (on the Cortex-M0,
+/// written out, it measured 17 cycles slower).
 #[inline(always)]
 fn rotate_q30(z: i32, k: u32) -> (i32, i32) {
-    rotate_q30_with::<{ cfg!(target_arch = "avr") }>(z, k)
+    rotate_q30_with::<UNROLL>(z, k)
 }
 
 /// [`rotate_q30`], the iterations in a loop or (`UNROLLED`) written out, with `k` a
@@ -147,22 +146,9 @@ fn rotate_q30(z: i32, k: u32) -> (i32, i32) {
 fn rotate_q30_with<const UNROLLED: bool>(mut z: i32, k: u32) -> (i32, i32) {
     let mut x = INV_GAIN_Q30[k as usize];
     let mut y: i32 = 0;
-    if UNROLLED {
-        macro_rules! steps {
-            ($($i:literal)*) => {$(
-                if $i < k {
-                    rotation_step(&mut x, &mut y, &mut z, $i);
-                }
-            )*};
-        }
-        steps!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22);
-    } else {
-        let mut i = 0;
-        while i < k {
-            rotation_step(&mut x, &mut y, &mut z, i);
-            i += 1;
-        }
-    }
+    steps!(UNROLLED, i in 0..k => {
+        rotation_step(&mut x, &mut y, &mut z, i);
+    }, [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22]);
     // Residual |z| < 2^-(k-1): rotate by it to first order, x -= y z, y += x z (Q30 * Q31
     // >> 31 = Q30; each product is below 2^30 2^-(k-1)).
     let dx = mul_q31(y, z);
