@@ -332,7 +332,7 @@ where
         let d = dt.coef;
         let w_acc = match self.weight {
             WeightCoef::Constant(w_acc) => w_acc,
-            WeightCoef::PerSecond(rate) => rate.times(d).min_one(),
+            WeightCoef::PerSecond(rate) => rate.step_fraction(d),
         };
         self.k = StepCoefs {
             dt: d,

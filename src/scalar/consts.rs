@@ -18,7 +18,7 @@
 
 use super::{Format, Scalar};
 use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64};
-use crate::qmath::shift::{clz_u32, shr_i32};
+use crate::qmath::shift::{clz_u32, shr_i32, Count};
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -482,6 +482,96 @@ impl<T: Scalar> Coef<T> {
         }
     }
 
+    /// `min(self · dt, 1)`: the fraction of a time constant (`self` = 1/τ, per second) that
+    /// one step `dt` covers, at most a whole step (`dt` may also be another step fraction,
+    /// dimensionless): `self.times(dt).min_one()`. Formed whenever the time step changes
+    /// (with a timer, every step): on AVR by [`Coef::step_fraction_short`], the same bits
+    /// in fewer cycles (on the Cortex-M0 that form measured a few cycles slower).
+    #[inline]
+    pub fn step_fraction(self, dt: Self) -> Self {
+        if cfg!(target_arch = "avr") {
+            self.step_fraction_short(dt)
+        } else {
+            self.times(dt).min_one()
+        }
+    }
+
+    /// [`Coef::step_fraction`] with a short path for the common case, two positive
+    /// normalized coefficients of a 16-bit format ([`Coef::step_fraction_i16`]), and
+    /// otherwise [`Coef::step_fraction_general`].
+    #[cfg_attr(target_arch = "avr", inline(never))]
+    #[cfg_attr(not(target_arch = "avr"), inline)]
+    fn step_fraction_short(self, dt: Self) -> Self {
+        if let Format::Fixed { bits: ..=16, .. } = T::FORMAT {
+            if self.mant >= 1 << 14 && dt.mant >= 1 << 14 {
+                return Self::step_fraction_i16(
+                    self.mant as i16,
+                    self.shift,
+                    dt.mant as i16,
+                    dt.shift,
+                );
+            }
+        }
+        self.step_fraction_general(dt)
+    }
+
+    /// [`Coef::step_fraction`] for every format and coefficient, with a cheaper clamp than
+    /// [`Coef::min_one`]: a product from [`Coef::times`] is normalized to the full mantissa
+    /// (or zero), so it is ≥ 1 exactly when it is positive with a shift below the mantissa
+    /// width, and needs no run-time shift to tell.
+    #[cfg_attr(target_arch = "avr", inline(never))]
+    #[cfg_attr(not(target_arch = "avr"), inline)]
+    fn step_fraction_general(self, dt: Self) -> Self {
+        match T::FORMAT {
+            Format::F32 | Format::F64 => self.times(dt).min_one(),
+            Format::Fixed { bits, .. } => {
+                if self.mant == 0 || dt.mant == 0 {
+                    return Self::ZERO; // a stage switched off
+                }
+                let c = self.times(dt);
+                // Normalized: 2^(mb−1) ≤ mant < 2^mb, so mant · 2^−shift ≥ 1 ⇔ shift < mb.
+                if c.mant > 0 && c.shift < mant_bits(bits) {
+                    Self::ONE
+                } else {
+                    c
+                }
+            }
+        }
+    }
+
+    /// [`Coef::step_fraction`] of two positive normalized coefficients of a 16-bit format
+    /// (mantissas in `[2^14, 2^15)`: every rate and time step), the same bits as the general
+    /// path in 16-bit arithmetic but for the product: the product has 29 or 30 bits, so its
+    /// rounding shifts are constants, and the clamp to one is a compare of shifts.
+    #[inline(always)]
+    #[allow(clippy::unnecessary_cast)] // `Count` is a `u32` on the host, a byte on AVR
+    fn step_fraction_i16(a: i16, a_shift: u32, b: i16, b_shift: u32) -> Self {
+        let p = mul_i16_i16_i32(a, b); // in [2^28, 2^30)
+                                       // Rounded to 15 bits, ties up; `drop` bits fewer in the shift.
+        let (m, drop) = if p >= 1 << 29 {
+            (((p + (1 << 14)) as u32 >> 15) as u16, 15)
+        } else {
+            (((p + (1 << 13)) as u32 >> 14) as u16, 14)
+        };
+        // A rounding carry to 2^15: one bit less.
+        let (m, drop) = if m == 1 << 15 {
+            (1 << 14, drop + 1)
+        } else {
+            (m, drop)
+        };
+        // Each shift is at most 126: the sum fits a byte.
+        let s = a_shift as Count + b_shift as Count;
+        if s < drop + 15 {
+            // The product's shift is below 15 (or below 0, where `times` saturates): ≥ 1.
+            return Self::ONE;
+        }
+        if s - drop > 126 {
+            Self::ZERO
+        } else {
+            Self::raw(m as i32, (s - drop) as u32)
+        }
+    }
+
     /// The larger of two coefficients that are both ≥ 0.
     #[inline]
     pub fn max(self, o: Self) -> Self {
@@ -747,6 +837,31 @@ mod tests {
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
     }
 
+    /// The short path of `step_fraction_short` (two positive normalized 16-bit mantissas) against
+    /// the general `times` and `min_one`: every shift pair around the clamp to one (a
+    /// product's shift of 14 or 15), the zero beyond 126 and the saturation below 0.
+    #[test]
+    fn step_fractions_match_the_general_form() {
+        let shifts = [
+            0, 1, 6, 12, 13, 14, 15, 16, 17, 28, 29, 30, 31, 60, 111, 112, 113, 126,
+        ];
+        let mut seed = 5u64;
+        let mut m1s = [1 << 14, 20000, 23170, 23171, 23172, (1 << 15) - 1, 0, 0];
+        for m0 in (1 << 14..1 << 15).step_by(13) {
+            m1s[6] = ((1 << 29) - 1) / m0; // a product just below 2^29: a rounding carry
+            m1s[7] = (1 << 14) | (lcg(&mut seed) as i32 & 0x3FFF);
+            for m1 in m1s.into_iter().filter(|m| (1 << 14..1 << 15).contains(m)) {
+                for &s0 in &shifts {
+                    for &s1 in &shifts {
+                        let (a, b) = (Coef::<I6F10>::raw(m0, s0), Coef::raw(m1, s1));
+                        let want = a.times(b).min_one();
+                        assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn products_and_seconds_match_the_general_forms() {
         let mut seed = 7u64;
@@ -762,6 +877,9 @@ mod tests {
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
             let at_least_one = s0 < 15 && m0 as i64 >= 1i64 << s0;
             assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
+            // The AVR form (the host's `step_fraction` is the general form itself).
+            let want = a.times(b).min_one();
+            assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
             // 32-bit format.
             let (m0, m1) = ((r0 >> 16) as i32, (r1 >> 16) as i32);
             let (m0, m1) = (m0.max(-i32::MAX), m1.max(-i32::MAX));
@@ -771,6 +889,9 @@ mod tests {
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
             let at_least_one = s0 < 31 && m0 as i64 >= 1i64 << s0;
             assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
+            // The AVR form (the host's `step_fraction` is the general form itself).
+            let want = a.times(b).min_one();
+            assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
         }
         // Normalized mantissas, where the short paths are taken; besides the general form,
         // the result is checked against the exact product: a normalized mantissa within half

@@ -85,7 +85,7 @@ impl<T: Scalar> TiltAtRest<T> {
     #[inline]
     pub(crate) fn retime(&mut self, k: &StepCoefs<T>) {
         if let Some(r) = self.rate {
-            self.weight = r.times(k.dt).min_one().max(k.w_acc);
+            self.weight = r.step_fraction(k.dt).max(k.w_acc);
         }
     }
 
@@ -218,9 +218,9 @@ impl<T: Scalar> BiasEstimator<T> {
 
 impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.startup_k = self.startup_rate.times(k.dt).min_one();
+        self.startup_k = self.startup_rate.step_fraction(k.dt);
         self.online_k = match self.online_rate {
-            Some(r) => r.times(k.dt).min_one(),
+            Some(r) => r.step_fraction(k.dt),
             None => Coef::ZERO,
         };
         self.tilt.retime(k);

@@ -42,7 +42,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         true
     }
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.k = self.rate.times(k.dt).min_one();
+        self.k = self.rate.step_fraction(k.dt);
     }
     fn reset(&mut self, accel: [T; 3]) {
         self.state = map3(accel, T::to_acc);

@@ -254,14 +254,14 @@ impl<T: Scalar> BiasTracker<T> {
 
 impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.filter_k = self.filter_rate.times(k.dt).min_one();
-        self.rest_k = self.rest_rate_coef.times(k.dt).min_one();
+        self.filter_k = self.filter_rate.step_fraction(k.dt);
+        self.rest_k = self.rest_rate_coef.step_fraction(k.dt);
         self.motion_k = match self.motion_rate {
-            Some(r) => r.times(k.w_acc).min_one(),
+            Some(r) => r.step_fraction(k.w_acc),
             None => Coef::ZERO,
         };
         self.rested_k = match self.rested_rate {
-            Some(r) => r.times(k.w_acc).min_one(),
+            Some(r) => r.step_fraction(k.w_acc),
             None => Coef::ZERO,
         };
         self.tilt.retime(k);
