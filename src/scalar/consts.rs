@@ -300,6 +300,15 @@ impl<T: Scalar> Coef<T> {
     /// 16-bit format the count's top 15 bits, rounded, times the mantissa in 32 bits.
     #[inline]
     pub fn mul_count(self, n: u32) -> Self {
+        self.mul_count_as(n, cfg!(target_arch = "avr"))
+    }
+
+    /// [`Coef::mul_count`]; `short`: a 16-bit format's product of two normalized factors
+    /// rounded by [`Coef::counted_i16`], in line (on AVR: the out-of-line general rounding
+    /// measured about 190 cycles more; on the Cortex-M0 it is in line anyway). The same bits
+    /// either way.
+    #[inline]
+    fn mul_count_as(self, n: u32, short: bool) -> Self {
         match T::FORMAT {
             Format::F32 => Self::bits32((self.f32() * n as f32).to_bits()),
             Format::F64 => Self::bits64((self.f64() * n as f64).to_bits()),
@@ -316,12 +325,31 @@ impl<T: Scalar> Coef<T> {
                 // 0 ≤ m ≤ 2^15 (a u16), |mant| < 2^15 (an i16): the exact product on the
                 // 16 × 16 → 32 kernel (not a 32 × 32 multiply, a library call on AVR).
                 let p = mul_i16_u16_i32(self.mant as i16, m as u16);
+                if short && self.mant >= 1 << 14 && n != 0 {
+                    // m in [2^14, 2^15] too: p in [2^28, 2^30).
+                    return Self::counted_i16(p, self.shift as i16 - r as i16);
+                }
                 Self::product_i32(p, self.shift as i32 - r)
             }
             // n < 2^32, |mant| < 2^31: the product fits i64.
             Format::Fixed { bits, .. } => {
                 Self::normalized(n as i64 * self.mant as i64, self.shift as i32, bits)
             }
+        }
+    }
+
+    /// [`Coef::product_i32`] of a product `p` in `[2^28, 2^30)` with its shift (`shift` of
+    /// any sign, as [`Coef::mul_count`] forms it), by [`Coef::rounded_product_i16`].
+    #[inline(always)]
+    fn counted_i16(p: i32, shift: i16) -> Self {
+        let (m, drop) = Self::rounded_product_i16(p);
+        let shift = shift - drop as i16;
+        if shift < 0 {
+            Self::raw(32767, 0) // too large for the mantissa: the largest coefficient
+        } else if shift > 126 {
+            Self::ZERO
+        } else {
+            Self::raw(m as i32, shift as u32)
         }
     }
 
@@ -539,6 +567,23 @@ impl<T: Scalar> Coef<T> {
         }
     }
 
+    /// A product `p` of two positive normalized 16-bit-format mantissas (`p` in
+    /// `[2^28, 2^30)`) rounded to a normalized mantissa, ties up, and the bits dropped: as
+    /// [`Coef::product_i32`] rounds it, with constant shifts and a carry to `2^15` folded in.
+    #[inline(always)]
+    fn rounded_product_i16(p: i32) -> (u16, Count) {
+        let (m, drop) = if p >= 1 << 29 {
+            (((p + (1 << 14)) as u32 >> 15) as u16, 15)
+        } else {
+            (((p + (1 << 13)) as u32 >> 14) as u16, 14)
+        };
+        if m == 1 << 15 {
+            (1 << 14, drop + 1)
+        } else {
+            (m, drop)
+        }
+    }
+
     /// [`Coef::step_fraction`] of two positive normalized coefficients of a 16-bit format
     /// (mantissas in `[2^14, 2^15)`: every rate and time step), the same bits as the general
     /// path in 16-bit arithmetic but for the product: the product has 29 or 30 bits, so its
@@ -546,19 +591,7 @@ impl<T: Scalar> Coef<T> {
     #[inline(always)]
     #[allow(clippy::unnecessary_cast)] // `Count` is a `u32` on the host, a byte on AVR
     fn step_fraction_i16(a: i16, a_shift: u32, b: i16, b_shift: u32) -> Self {
-        let p = mul_i16_i16_i32(a, b); // in [2^28, 2^30)
-                                       // Rounded to 15 bits, ties up; `drop` bits fewer in the shift.
-        let (m, drop) = if p >= 1 << 29 {
-            (((p + (1 << 14)) as u32 >> 15) as u16, 15)
-        } else {
-            (((p + (1 << 13)) as u32 >> 14) as u16, 14)
-        };
-        // A rounding carry to 2^15: one bit less.
-        let (m, drop) = if m == 1 << 15 {
-            (1 << 14, drop + 1)
-        } else {
-            (m, drop)
-        };
+        let (m, drop) = Self::rounded_product_i16(mul_i16_i16_i32(a, b));
         // Each shift is at most 126: the sum fits a byte.
         let s = a_shift as Count + b_shift as Count;
         if s < drop + 15 {
@@ -938,7 +971,14 @@ mod tests {
             } else {
                 ((r >> 1) & 0x7FFF).max(1)
             };
-            let c = Coef::<I6F10>::raw(mant as i32, 10 + ((r >> 45) % 20) as u32);
+            // Shifts of every size: also products beyond the mantissa (saturated) and
+            // below the smallest coefficient (zero).
+            let shift = if r & 2 == 0 {
+                10 + (r >> 45) % 20
+            } else {
+                (r >> 45) % 127
+            };
+            let c = Coef::<I6F10>::raw(mant as i32, shift as u32);
             let len = 32 - n.leading_zeros() as i32;
             let (m, k) = if len <= 15 {
                 (n as i32, 0)
@@ -946,7 +986,9 @@ mod tests {
                 ((((n >> (len - 16)) + 1) >> 1) as i32, len - 15)
             };
             let want = Coef::<I6F10>::normalized_i32(m * c.mant, c.shift as i32 - k);
-            assert_eq!(c.mul_count(n), want, "{n} {c:?}");
+            // Both forms (the host's `mul_count` is the general one).
+            assert_eq!(c.mul_count_as(n, false), want, "{n} {c:?}");
+            assert_eq!(c.mul_count_as(n, true), want, "{n} {c:?}");
         }
         for shift in [0, 1, 15, 16, 17, 31, 32, 33, 40, 62] {
             for m in [1, 2, 3, 1 << 14, (1 << 15) - 1, 1 << 30, i32::MAX] {
