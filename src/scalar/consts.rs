@@ -870,9 +870,9 @@ mod tests {
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
     }
 
-    /// The short path of `step_fraction_short` (two positive normalized 16-bit mantissas) against
-    /// the general `times` and `min_one`: every shift pair around the clamp to one (a
-    /// product's shift of 14 or 15), the zero beyond 126 and the saturation below 0.
+    /// The AVR form's short path (two positive normalized 16-bit mantissas) against the
+    /// general `times` and `min_one`: every shift pair around the clamp to one (a product's
+    /// shift of 14 or 15), the zero beyond 126 and the saturation below 0.
     #[test]
     fn step_fractions_match_the_general_form() {
         let shifts = [
