@@ -513,8 +513,9 @@ impl<T: Scalar> Coef<T> {
     /// `min(self · dt, 1)`: the fraction of a time constant (`self` = 1/τ, per second) that
     /// one step `dt` covers, at most a whole step (`dt` may also be another step fraction,
     /// dimensionless): `self.times(dt).min_one()`. Formed whenever the time step changes
-    /// (with a timer, every step): on AVR by [`Coef::step_fraction_short`], the same bits
-    /// in fewer cycles (on the Cortex-M0 that form measured a few cycles slower).
+    /// (with a timer, every step): on AVR by a short path for two positive normalized
+    /// coefficients of a 16-bit format, the same bits in fewer cycles (on the Cortex-M0
+    /// that form measured a few cycles slower).
     #[inline]
     pub fn step_fraction(self, dt: Self) -> Self {
         if cfg!(target_arch = "avr") {
