@@ -328,12 +328,7 @@ mod tests {
     #[test]
     fn unrolled_vectoring_is_the_loop() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = || crate::qmath::xorshift64(&mut state);
         for frac in 16..=29 {
             let (k, n) = (vectoring_full_iters(frac), frac + 2);
             for _ in 0..20_000 {

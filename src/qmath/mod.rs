@@ -150,6 +150,16 @@ macro_rules! steps {
     };
 }
 
+/// The tests' deterministic generator (xorshift64): the next state, a nonzero state
+/// never reaching zero.
+#[cfg(test)]
+fn xorshift64(state: &mut u64) -> u64 {
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    *state
+}
+
 // The kernels, one file each (declared after the dispatch macros, which they use).
 mod atan2;
 pub(crate) mod rotation16;

@@ -265,12 +265,12 @@ mod tests {
             let check = |x: i64| {
                 let x = x.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 let inside = (x as i64).clamp(lo, hi) as i32;
+                // The AVR form (on the host `rsqrt_i32_near_one` is `rsqrt_i32` itself).
                 assert_eq!(
                     rsqrt_i32_near_one_form(x, frac),
                     rsqrt_i32(inside, frac),
                     "{x} {frac}"
                 );
-                assert_eq!(rsqrt_i32_near_one(inside, frac), rsqrt_i32(inside, frac));
             };
             for x in [
                 lo - 1,
@@ -288,10 +288,8 @@ mod tests {
                 check(x);
             }
             for _ in 0..200_000 {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
-                check(lo + (state % (hi - lo + 1) as u64) as i64);
+                let r = crate::qmath::xorshift64(&mut state);
+                check(lo + (r % (hi - lo + 1) as u64) as i64);
             }
         }
     }

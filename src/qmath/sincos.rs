@@ -320,11 +320,8 @@ mod tests {
         let mut state = 0x2545_f491_4f6c_dd1d_u64;
         for k in 1..=23 {
             for _ in 0..20_000 {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
                 // |z| <= 0.8 in Q31.
-                let z = ((state >> 32) as i32) / 5 * 4;
+                let z = ((crate::qmath::xorshift64(&mut state) >> 32) as i32) / 5 * 4;
                 assert_eq!(
                     rotate_q30_with::<true>(z, k),
                     rotate_q30_with::<false>(z, k),
