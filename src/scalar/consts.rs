@@ -210,6 +210,8 @@ impl<T: Scalar> Coef<T> {
 
     /// The coefficient of `k`, rounded to nearest; `None` when `k` is NaN, infinite, or too
     /// large for the mantissa (≥ `2^(BITS−1)` for fixed point, beyond `T`'s range for floats).
+    /// A fixed-point `k` too small for a normalized mantissa at the largest shift (below
+    /// about `2^(BITS−128)`) is zero.
     pub const fn from_f64(k: f64) -> Option<Self> {
         if !k.is_finite() {
             return None;
@@ -230,8 +232,9 @@ impl<T: Scalar> Coef<T> {
                 let limit = pow2(mant_bits(bits) as i32);
                 let mut shift = 0u32;
                 let mut scaled = k;
-                // Shift up while the mantissa stays below the limit (at most 62).
-                while shift < 62 && (scaled * 2.0).abs() < limit {
+                // Shift up while the mantissa stays below the limit (exact in f64: at most
+                // 126 doublings).
+                while shift < 126 && (scaled * 2.0).abs() < limit {
                     scaled *= 2.0;
                     shift += 1;
                 }
@@ -239,10 +242,16 @@ impl<T: Scalar> Coef<T> {
                     scaled *= 0.5; // rounding carried into the next bit
                     shift -= 1;
                 }
-                if round(scaled).abs() >= limit {
+                let m = round(scaled);
+                if m.abs() >= limit {
                     return None;
                 }
-                Some(Self::raw(round(scaled) as i32, shift))
+                // Below half the limit only at the largest shift: a value too small for a
+                // normalized mantissa is zero, as every other coefficient that small.
+                if m.abs() < limit * 0.5 {
+                    return Some(Self::ZERO);
+                }
+                Some(Self::raw(m as i32, shift))
             }
         }
     }
@@ -491,17 +500,15 @@ impl<T: Scalar> Coef<T> {
     }
 
     /// `min(self, 1)` (a step fraction `T/τ` that cannot exceed a whole step).
-    // Set-up code (a change of the time step): one copy, not one per call, on AVR.
-    #[cfg_attr(target_arch = "avr", inline(never))]
-    #[cfg_attr(not(target_arch = "avr"), inline)]
+    #[inline(always)]
     pub fn min_one(self) -> Self {
         match T::FORMAT {
             Format::F32 => Self::bits32(self.f32().min(1.0).to_bits()),
             Format::F64 => Self::bits64(self.f64().min(1.0).to_bits()),
             Format::Fixed { bits, .. } => {
-                let mb = mant_bits(bits);
-                // mant · 2^−shift ≥ 1  ⇔  mant ≥ 2^shift  ⇔  mant >> shift ≥ 1 (mant < 2^mb).
-                if self.shift < mb && shr_i32(self.mant, self.shift) >= 1 {
+                // Every coefficient is zero or normalized, 2^(mb−1) ≤ |mant| < 2^mb, so
+                // mant · 2^−shift ≥ 1 ⇔ mant > 0 and shift < mb: no run-time shift.
+                if self.mant > 0 && self.shift < mant_bits(bits) {
                     Self::ONE
                 } else {
                     self
@@ -544,10 +551,10 @@ impl<T: Scalar> Coef<T> {
         self.step_fraction_general(dt)
     }
 
-    /// [`Coef::step_fraction`] for every format and coefficient, with a cheaper clamp than
-    /// [`Coef::min_one`]: a product from [`Coef::times`] is normalized to the full mantissa
-    /// (or zero), so it is ≥ 1 exactly when it is positive with a shift below the mantissa
-    /// width, and needs no run-time shift to tell.
+    /// [`Coef::step_fraction`] for every format and coefficient: `times` then
+    /// [`Coef::min_one`]'s clamp, with a zero shortcut (a stage switched off). The clamp is
+    /// written out: through `min_one` (the same bits) the ATmega328P images measured 40 to
+    /// 54 B larger.
     #[cfg_attr(target_arch = "avr", inline(never))]
     #[cfg_attr(not(target_arch = "avr"), inline)]
     fn step_fraction_general(self, dt: Self) -> Self {
@@ -555,10 +562,9 @@ impl<T: Scalar> Coef<T> {
             Format::F32 | Format::F64 => self.times(dt).min_one(),
             Format::Fixed { bits, .. } => {
                 if self.mant == 0 || dt.mant == 0 {
-                    return Self::ZERO; // a stage switched off
+                    return Self::ZERO;
                 }
                 let c = self.times(dt);
-                // Normalized: 2^(mb−1) ≤ mant < 2^mb, so mant · 2^−shift ≥ 1 ⇔ shift < mb.
                 if c.mant > 0 && c.shift < mant_bits(bits) {
                     Self::ONE
                 } else {
@@ -871,6 +877,73 @@ mod tests {
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
     }
 
+    /// Every way to make a fixed-point coefficient gives zero or a normalized mantissa
+    /// (`|mant|` in `[2^(mb−1), 2^mb)`), what the step fractions' clamp to one relies on; and
+    /// `from_f64` rounds to the nearest coefficient.
+    #[test]
+    fn fixed_point_coefficients_are_normalized() {
+        fn check<T: Scalar>(c: Coef<T>) {
+            let Format::Fixed { bits, .. } = T::FORMAT else {
+                unreachable!()
+            };
+            let mb = mant_bits(bits);
+            let m = c.mant.unsigned_abs();
+            assert!(
+                c == Coef::ZERO || (m >> (mb - 1) == 1 && c.shift <= 126),
+                "{c:?}"
+            );
+        }
+        fn made_from<T: Scalar>(x: f64, num: u32, den: u32, n: u32) -> bool {
+            let (Some(a), Some(b)) = (Coef::<T>::from_f64(x), Coef::<T>::from_ratio(num, den))
+            else {
+                return false;
+            };
+            // Nearest: within half a unit of the mantissa's last place, or zero for a value
+            // below the smallest normalized coefficient.
+            let err = (a.to_f64() - x).abs();
+            if a == Coef::ZERO {
+                let Format::Fixed { bits, .. } = T::FORMAT else {
+                    unreachable!()
+                };
+                let smallest = pow2(mant_bits(bits) as i32 - 1 - 126);
+                assert!(x.abs() < smallest, "{x} made zero");
+            } else {
+                assert!(err <= pow2(-(a.shift as i32) - 1), "{x}: {a:?}");
+            }
+            let mut d = a;
+            for _ in 0..130 {
+                d = d.double();
+                check(d);
+            }
+            let made = [
+                a,
+                b,
+                a.times(b),
+                a.times(a).times(a),
+                a.min_one(),
+                a.mul_count(n),
+                a.step_fraction(b),
+                Coef::from_value(T::from_raw(n as i16 as i64)),
+            ];
+            made.into_iter().for_each(check);
+            true
+        }
+        let mut seed = 17u64;
+        let mut made = [0; 2];
+        for _ in 0..5_000 {
+            let r = lcg(&mut seed);
+            // Values from 2^-140 to 2^20, both signs.
+            let e = (r % 161) as i32 - 140;
+            let x = pow2(e) * (1.0 + (r >> 12) as f64 / (1u64 << 41) as f64);
+            let x = if r & 1 == 0 { x } else { -x };
+            let (num, den) = ((r >> 7) as u32 | 1, (r >> 23) as u32 | 1);
+            let n = (r >> 40) as u32;
+            made[0] += made_from::<I6F10>(x, num, den, n) as u32;
+            made[1] += made_from::<I16F16>(x, num, den, n) as u32;
+        }
+        assert!(made.iter().all(|&m| m > 2_500), "{made:?}");
+    }
+
     /// The AVR form's short path (two positive normalized 16-bit mantissas) against the
     /// general `times` and `min_one`: every shift pair around the clamp to one (a product's
     /// shift of 14 or 15), the zero beyond 126 and the saturation below 0.
@@ -909,8 +982,10 @@ mod tests {
             let want = Coef::<I6F10>::normalized_i32(m0 * m1, (s0 + s1) as i32);
             assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
-            let at_least_one = s0 < 15 && m0 as i64 >= 1i64 << s0;
-            assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
+            // `min_one` of a coefficient as made (normalized), against its value.
+            let n = Coef::<I6F10>::normalized_i32(m0, s0 as i32);
+            let at_least_one = n.to_f64() >= 1.0;
+            assert_eq!(n.min_one(), if at_least_one { Coef::ONE } else { n });
             // The AVR form (the host's `step_fraction` is the general form itself).
             let want = a.times(b).min_one();
             assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
@@ -921,8 +996,9 @@ mod tests {
             let want = Coef::<I16F16>::normalized(m0 as i64 * m1 as i64, (s0 + s1) as i32, 32);
             assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
             assert_eq!(a.to_q16(), q16_reference(m0, s0));
-            let at_least_one = s0 < 31 && m0 as i64 >= 1i64 << s0;
-            assert_eq!(a.min_one(), if at_least_one { Coef::ONE } else { a });
+            let n = Coef::<I16F16>::normalized(m0 as i64, s0 as i32, 32);
+            let at_least_one = n.to_f64() >= 1.0;
+            assert_eq!(n.min_one(), if at_least_one { Coef::ONE } else { n });
             // The AVR form (the host's `step_fraction` is the general form itself).
             let want = a.times(b).min_one();
             assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
