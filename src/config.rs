@@ -15,6 +15,7 @@
 use crate::article::{Article, AxisMap, Form};
 use crate::error::ConfigError;
 use crate::estimator::{Estimator, Mode, StepCoefs, Turn, Weight};
+use crate::presets::Preset;
 use crate::rotation::Rotation;
 use crate::scalar::{Coef, Scalar};
 use crate::stages::{
@@ -94,41 +95,20 @@ pub struct Config {
 
 impl Config {
     /// The article: form A, `wGyro = 10`, no trapezoid, threshold 0.01, right-handed axes,
-    /// no stage.
-    pub const ARTICLE: Config = Config {
-        mode: ModeConfig::ARTICLE,
-        weight: Weight::WGyro(10.0),
-        trapezoid: false,
-        gyro_bias: None,
-        accel_gate_g: None,
-        accel_lpf_s: None,
-        rejection: None,
-        sensor_range: None,
-    };
+    /// no stage ([`crate::presets::article`]).
+    pub const ARTICLE: Config = Preset::Article.config();
 
     /// The rotation mode with the settings tuned on the five BROAD trials
-    /// (docs/BEYOND.md): `τ = 1 s`, the accelerometer low-passed with 1.5 s in
-    /// the gyro-turned frame, gyro bias estimation with its defaults, trapezoid rule.
-    pub const ROTATION: Config = Config {
-        mode: ModeConfig::Rotation,
-        weight: Weight::TimeConstant(1.0),
-        trapezoid: true,
-        gyro_bias: Some(BiasConfig::AtRest(GyroBias::DEFAULT)),
-        accel_gate_g: None,
-        accel_lpf_s: Some(1.5),
-        rejection: None,
-        sensor_range: None,
-    };
+    /// (docs/BEYOND.md; [`crate::presets::tuned`]): `τ = 1 s`, the accelerometer
+    /// low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with its
+    /// defaults, trapezoid rule.
+    pub const ROTATION: Config = Preset::Tuned.config();
 
     /// The recommended settings ([`crate::presets::recommended`]): [`Config::ROTATION`] with
     /// the bias tracked at rest and in motion ([`BiasTracking::DEFAULT`]) instead of the
     /// start-up calibration, and the range check ([`SensorRange::DEFAULT`]: ±16 g,
     /// ±2000 deg/s).
-    pub const RECOMMENDED: Config = Config {
-        gyro_bias: Some(BiasConfig::Tracking(BiasTracking::DEFAULT)),
-        sensor_range: Some(SensorRange::DEFAULT),
-        ..Config::ROTATION
-    };
+    pub const RECOMMENDED: Config = Preset::Recommended.config();
 
     /// [`Config::ROTATION`].
     pub const fn rotation() -> Self {

@@ -13,7 +13,7 @@
 //! ```
 
 use crate::article::{Article, AxisMap, Form};
-use crate::config::Config;
+use crate::config::{BiasConfig, Config, ModeConfig};
 use crate::error::ConfigError;
 use crate::estimator::{Estimator, TiltFilter, Weight};
 use crate::rotation::Rotation;
@@ -37,37 +37,137 @@ pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, ()
 pub type Recommended<T> =
     Estimator<T, Rotation<T>, BiasTracker<T>, Trapezoid<T>, RangeCheck<T>, AccelLowPass<T>>;
 
-/// The article as written: form A, `wGyro = 10`, threshold 0.01.
-pub const fn article<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {
-    Estimator::new(Article::seed(), Weight::WGyro(10.0))
-}
+// The settings of every preset, written once: the typed builders below read them, and
+// `Preset::config` (hence `Config::ARTICLE`, `Config::ROTATION`, `Config::RECOMMENDED`)
+// returns them. The compile-time checks under each builder hold its type to its settings.
 
-/// The article with form B (cot/sec, sign restored), `wGyro = 10`, threshold 0.01.
-pub const fn article_cot_sec<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {
-    match Article::new(Form::CotSec, 0.01, AxisMap::RIGHT_HANDED) {
-        Ok(m) => Estimator::new(m, Weight::WGyro(10.0)),
-        Err(e) => Err(e),
+/// [`article`]: form A, `wGyro = 10`, threshold 0.01, right-handed axes, no stage.
+const ARTICLE: Config = Config {
+    mode: ModeConfig::ARTICLE,
+    weight: Weight::WGyro(10.0),
+    trapezoid: false,
+    gyro_bias: None,
+    accel_gate_g: None,
+    accel_lpf_s: None,
+    rejection: None,
+    sensor_range: None,
+};
+
+/// [`article_cot_sec`]: [`ARTICLE`] with form B.
+const ARTICLE_COT_SEC: Config = Config {
+    mode: match ARTICLE.mode {
+        ModeConfig::Article {
+            rz_threshold,
+            axis_map,
+            ..
+        } => ModeConfig::Article {
+            form: Form::CotSec,
+            rz_threshold,
+            axis_map,
+        },
+        ModeConfig::Rotation => ModeConfig::Rotation,
+    },
+    ..ARTICLE
+};
+
+/// [`rotation`]: the rotation update at the article's weight.
+const ROTATION: Config = Config {
+    mode: ModeConfig::Rotation,
+    ..ARTICLE
+};
+
+/// [`tuned`]: tuned on the five BROAD trials (docs/BEYOND.md).
+const TUNED: Config = Config {
+    weight: Weight::TimeConstant(1.0),
+    trapezoid: true,
+    gyro_bias: Some(BiasConfig::AtRest(GyroBias::DEFAULT)),
+    accel_lpf_s: Some(1.5),
+    ..ROTATION
+};
+
+/// [`recommended`]: [`TUNED`] with the bias tracked and the range check.
+const RECOMMENDED: Config = Config {
+    gyro_bias: Some(BiasConfig::Tracking(BiasTracking::DEFAULT)),
+    sensor_range: Some(SensorRange::DEFAULT),
+    ..TUNED
+};
+
+/// A preset's article settings: form, threshold, axis map; `None` for the rotation mode.
+const fn article_settings(c: Config) -> Option<(Form, f64, AxisMap)> {
+    match c.mode {
+        ModeConfig::Article {
+            form,
+            rz_threshold,
+            axis_map,
+        } => Some((form, rz_threshold, axis_map)),
+        ModeConfig::Rotation => None,
     }
 }
 
+/// Whether a preset's settings have no stage at all (what the stage-free types hold).
+const fn stage_free(c: Config) -> bool {
+    !c.trapezoid
+        && c.gyro_bias.is_none()
+        && c.accel_gate_g.is_none()
+        && c.accel_lpf_s.is_none()
+        && c.rejection.is_none()
+        && c.sensor_range.is_none()
+}
+
+/// The article as written: form A, `wGyro = 10`, threshold 0.01.
+pub const fn article<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {
+    const MODE: (Form, f64, AxisMap) = match article_settings(ARTICLE) {
+        Some(m) => m,
+        None => panic!("not an article preset"),
+    };
+    match Article::new(MODE.0, MODE.1, MODE.2) {
+        Ok(m) => Estimator::new(m, ARTICLE.weight),
+        Err(e) => Err(e),
+    }
+}
+const _: () = assert!(stage_free(ARTICLE));
+
+/// The article with form B (cot/sec, sign restored), `wGyro = 10`, threshold 0.01.
+pub const fn article_cot_sec<T: Scalar>() -> Result<ArticleSeed<T>, ConfigError> {
+    const MODE: (Form, f64, AxisMap) = match article_settings(ARTICLE_COT_SEC) {
+        Some(m) => m,
+        None => panic!("not an article preset"),
+    };
+    match Article::new(MODE.0, MODE.1, MODE.2) {
+        Ok(m) => Estimator::new(m, ARTICLE_COT_SEC.weight),
+        Err(e) => Err(e),
+    }
+}
+const _: () = assert!(stage_free(ARTICLE_COT_SEC));
+
 /// The rotation update at the article's weight, `wGyro = 10`, nothing else on.
 pub const fn rotation<T: Scalar>() -> Result<PlainRotation<T>, ConfigError> {
-    Estimator::new(Rotation::new(), Weight::WGyro(10.0))
+    Estimator::new(Rotation::new(), ROTATION.weight)
 }
+const _: () = assert!(matches!(ROTATION.mode, ModeConfig::Rotation) && stage_free(ROTATION));
 
 /// The rotation update tuned on the five BROAD trials (docs/BEYOND.md): `τ = 1 s`, the
 /// accelerometer low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with
 /// its defaults, trapezoid rule.
 pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
-    let est = match Estimator::new(Rotation::new(), Weight::TimeConstant(1.0)) {
+    /// The settings of [`Tuned`]'s stages (a compile error if the preset has others).
+    const BIAS: GyroBias = match TUNED.gyro_bias {
+        Some(BiasConfig::AtRest(b)) => b,
+        _ => panic!("the tuned preset estimates the bias at rest"),
+    };
+    const LOWPASS_S: f64 = match TUNED.accel_lpf_s {
+        Some(s) => s,
+        None => panic!("the tuned preset low-passes the accelerometer"),
+    };
+    let est = match Estimator::new(Rotation::new(), TUNED.weight) {
         Ok(e) => e,
         Err(e) => return Err(e),
     };
-    let bias = match BiasEstimator::new(GyroBias::DEFAULT) {
+    let bias = match BiasEstimator::new(BIAS) {
         Ok(b) => b,
         Err(e) => return Err(e),
     };
-    let lowpass = match AccelLowPass::new(1.5) {
+    let lowpass = match AccelLowPass::new(LOWPASS_S) {
         Ok(l) => l,
         Err(e) => return Err(e),
     };
@@ -76,6 +176,13 @@ pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
         .with_integration(Trapezoid::new())
         .with_lowpass(lowpass))
 }
+const _: () = assert!(
+    matches!(TUNED.mode, ModeConfig::Rotation)
+        && TUNED.trapezoid
+        && TUNED.accel_gate_g.is_none()
+        && TUNED.rejection.is_none()
+        && TUNED.sensor_range.is_none()
+);
 
 /// The recommended preset, for a device that may start in motion and for readings that may
 /// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 1 s`, low-pass 1.5 s,
@@ -84,19 +191,32 @@ pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
 /// ([`SensorRange::DEFAULT`]): `Output` flags over-range readings and whether the bias is
 /// calibrated. Results on the BROAD trials and the scenario suite: docs/BEYOND.md.
 pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
-    let est = match Estimator::new(Rotation::new(), Weight::TimeConstant(1.0)) {
+    /// The settings of [`Recommended`]'s stages (a compile error if the preset has others).
+    const BIAS: BiasTracking = match RECOMMENDED.gyro_bias {
+        Some(BiasConfig::Tracking(b)) => b,
+        _ => panic!("the recommended preset tracks the bias"),
+    };
+    const RANGE: SensorRange = match RECOMMENDED.sensor_range {
+        Some(r) => r,
+        None => panic!("the recommended preset checks the sensor range"),
+    };
+    const LOWPASS_S: f64 = match RECOMMENDED.accel_lpf_s {
+        Some(s) => s,
+        None => panic!("the recommended preset low-passes the accelerometer"),
+    };
+    let est = match Estimator::new(Rotation::new(), RECOMMENDED.weight) {
         Ok(e) => e,
         Err(e) => return Err(e),
     };
-    let bias = match BiasTracker::new(BiasTracking::DEFAULT) {
+    let bias = match BiasTracker::new(BIAS) {
         Ok(b) => b,
         Err(e) => return Err(e),
     };
-    let range = match RangeCheck::new(SensorRange::DEFAULT) {
+    let range = match RangeCheck::new(RANGE) {
         Ok(r) => r,
         Err(e) => return Err(e),
     };
-    let lowpass = match AccelLowPass::new(1.5) {
+    let lowpass = match AccelLowPass::new(LOWPASS_S) {
         Ok(l) => l,
         Err(e) => return Err(e),
     };
@@ -106,6 +226,12 @@ pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
         .with_gate(range)
         .with_lowpass(lowpass))
 }
+const _: () = assert!(
+    matches!(RECOMMENDED.mode, ModeConfig::Rotation)
+        && RECOMMENDED.trapezoid
+        && RECOMMENDED.accel_gate_g.is_none()
+        && RECOMMENDED.rejection.is_none()
+);
 
 /// The presets, for code that runs each of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -155,21 +281,11 @@ impl Preset {
     /// same bits as its own type).
     pub const fn config(self) -> Config {
         match self {
-            Preset::Article => Config::ARTICLE,
-            Preset::ArticleCotSec => Config {
-                mode: crate::config::ModeConfig::Article {
-                    form: Form::CotSec,
-                    rz_threshold: 0.01,
-                    axis_map: AxisMap::RIGHT_HANDED,
-                },
-                ..Config::ARTICLE
-            },
-            Preset::Rotation => Config {
-                mode: crate::config::ModeConfig::Rotation,
-                ..Config::ARTICLE
-            },
-            Preset::Tuned => Config::ROTATION,
-            Preset::Recommended => Config::RECOMMENDED,
+            Preset::Article => ARTICLE,
+            Preset::ArticleCotSec => ARTICLE_COT_SEC,
+            Preset::Rotation => ROTATION,
+            Preset::Tuned => TUNED,
+            Preset::Recommended => RECOMMENDED,
         }
     }
 
