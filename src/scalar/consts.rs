@@ -301,6 +301,10 @@ impl<T: Scalar> Coef<T> {
         match T::FORMAT {
             Format::F32 => Self::bits32(x.to_raw() as u32),
             Format::F64 => Self::bits64(x.to_raw() as u64),
+            // A 16-bit format in 32-bit arithmetic only (no 64-bit shift on the small chips).
+            Format::Fixed { bits: ..=16, frac } => {
+                Self::normalized_i32(x.to_raw() as i32, frac as i32)
+            }
             Format::Fixed { bits, frac } => Self::normalized(x.to_raw(), frac as i32, bits),
         }
     }
@@ -492,6 +496,8 @@ impl<T: Scalar> Coef<T> {
             Format::Fixed { bits, .. } => {
                 if self.shift > 0 {
                     Self::raw(self.mant, self.shift - 1)
+                } else if bits <= 16 {
+                    Self::normalized_i32(self.mant * 2, 0) // saturated: 2·mant ≥ 2^15
                 } else {
                     Self::normalized(self.mant as i64 * 2, 0, bits)
                 }
@@ -942,6 +948,20 @@ mod tests {
             made[1] += made_from::<I16F16>(x, num, den, n) as u32;
         }
         assert!(made.iter().all(|&m| m > 2_500), "{made:?}");
+    }
+
+    /// A 16-bit format's `from_value` and `double`, in 32-bit arithmetic, give the bits of
+    /// the 64-bit general form: every raw value and every mantissa at shift 0.
+    #[test]
+    fn sixteen_bit_values_and_doubles_match_the_general_form() {
+        for raw in i16::MIN..=i16::MAX {
+            let x = I6F10::from_bits(raw);
+            let want = Coef::<I6F10>::normalized(raw as i64, 10, 16);
+            assert_eq!(Coef::<I6F10>::from_value(x), want, "{raw}");
+            let m = (raw as i32).max(-32767);
+            let want = Coef::<I6F10>::normalized(m as i64 * 2, 0, 16);
+            assert_eq!(Coef::<I6F10>::raw(m, 0).double(), want, "{m}");
+        }
     }
 
     /// The AVR form's short path (two positive normalized 16-bit mantissas) against the
