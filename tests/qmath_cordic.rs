@@ -13,6 +13,10 @@
 //!   values >= 0.
 //!
 //! Errors are in LSB against f64 over the inputs on which cordic returned; panics counted.
+//! The published figures are those of a debug build, where arithmetic overflow panics: in a
+//! release build (`cargo test --release`) the atan2 and sqrt comparisons are ignored, with the
+//! reason, since there cordic's atan2 wraps to other results and its sqrt does not return on
+//! some inputs (measured: none of the six sqrt tests ended within a minute).
 // Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -151,24 +155,40 @@ where
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i16f16() {
     let s = atan2_cmp_i32::<fixed::types::extra::U16>(16, "I16F16");
     s.assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i8f24() {
     let s = atan2_cmp_i32::<fixed::types::extra::U24>(24, "I8F24");
     s.assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i4f28() {
     let s = atan2_cmp_i32::<fixed::types::extra::U28>(28, "I4F28");
     s.assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i3f29() {
     let s = atan2_cmp_i32::<fixed::types::extra::U29>(29, "I3F29");
     s.assert_ours_better();
@@ -203,11 +223,19 @@ where
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i4f12() {
     atan2_cmp_i16::<fixed::types::extra::U12>(12, "I4F12").assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_i6f10() {
     atan2_cmp_i16::<fixed::types::extra::U10>(10, "I6F10").assert_ours_better();
 }
@@ -215,6 +243,10 @@ fn cordic_atan2_i6f10() {
 /// cordic's atan2 computes atan(y / x): the division overflows (a panic with overflow
 /// checks on). Shown on single inputs, and ours returns the right angle for them.
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_atan2_overflows() {
     install_hook();
     // I16F16: x a few LSB, y not small. y/x = 1.0 / 2^-15 = 32 768 > I16F16::MAX.
@@ -394,21 +426,37 @@ where
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i16f16() {
     sqrt_cmp_i32::<fixed::types::extra::U16>(16, "I16F16").assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i8f24() {
     sqrt_cmp_i32::<fixed::types::extra::U24>(24, "I8F24").assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i4f28() {
     sqrt_cmp_i32::<fixed::types::extra::U28>(28, "I4F28").assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i3f29() {
     sqrt_cmp_i32::<fixed::types::extra::U29>(29, "I3F29").assert_ours_better();
 }
@@ -437,11 +485,19 @@ where
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i4f12() {
     sqrt_cmp_i16::<fixed::types::extra::U12>(12, "I4F12").assert_ours_better();
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "measures the cordic crate with overflow checks (a debug build): without them its atan2 wraps and its sqrt does not return"
+)]
 fn cordic_sqrt_i6f10() {
     sqrt_cmp_i16::<fixed::types::extra::U10>(10, "I6F10").assert_ours_better();
 }
