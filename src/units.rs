@@ -37,7 +37,7 @@
 //! ```
 
 use crate::error::{ConfigError, ReadingError};
-use crate::scalar::{CountCoef, Scalar};
+use crate::scalar::{CountCoef, Scalar, ShortCount};
 
 /// Scale for an accelerometer whose sensitivity is given per g, to values in g:
 /// 1.0 (dimensionless; not the standard gravity, see [`STANDARD_GRAVITY_M_PER_S2`]).
@@ -134,11 +134,24 @@ impl DigitalChannel {
 
 /// Converts raw counts of one channel to a value of `T` (unit chosen by the
 /// constructor's `scale`). Out-of-range values of `T` saturate.
+///
+/// In a 16-bit format with counts of at most 16 bits (the sensor presets, ADCs up to 15
+/// bits) a reading costs two 16 × 16 → 32 multiplies and 32-bit adds; otherwise one 64-bit
+/// product. Built in a `const` item, the other form is not linked. The same bits either way.
 #[derive(Clone, Copy, Debug)]
 pub struct Converter<T: Scalar> {
-    coef: CountCoef<T>,
+    conversion: Conversion<T>,
     min_count: i32,
     max_count: i32,
+}
+
+/// A channel's conversion: in 16/32-bit arithmetic where it fits (a 16-bit format and
+/// counts within `i16`: [`CountCoef::short`]), else the general 64-bit form. One of the two
+/// is stored, so a converter is no larger in RAM than the general form alone.
+#[derive(Clone, Copy, Debug)]
+enum Conversion<T: Scalar> {
+    Short(ShortCount),
+    General(CountCoef<T>),
 }
 
 const fn positive_finite(x: f64) -> bool {
@@ -150,6 +163,17 @@ impl<T: Scalar> Converter<T> {
     /// the scale from the sensor's unit to the output's ([`SCALE_G_TO_G`],
     /// [`SCALE_DEG_PER_S_TO_RAD_PER_S`]), > 0.
     pub const fn analog(ch: &AnalogChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
+        match Self::analog_parts(ch, output_per_unit) {
+            Ok((coef, min_count, max_count)) => Ok(Self::from_parts(coef, min_count, max_count)),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// [`Converter::analog`]'s general coefficient and count range.
+    const fn analog_parts(
+        ch: &AnalogChannel,
+        output_per_unit: f64,
+    ) -> Result<(CountCoef<T>, i32, i32), ConfigError> {
         if ch.adc_bits < 1 || ch.adc_bits > 24 {
             return Err(ConfigError::BitDepth);
         }
@@ -168,11 +192,7 @@ impl<T: Scalar> Converter<T> {
         let k = ch.vref_v / full_scale * per_volt;
         let b = -ch.zero_level_v * per_volt;
         match CountCoef::from_f64(k, b) {
-            Some(coef) => Ok(Converter {
-                coef,
-                min_count: 0,
-                max_count: full_scale as i32,
-            }),
+            Some(coef) => Ok((coef, 0, full_scale as i32)),
             None => Err(ConfigError::NotRepresentable),
         }
     }
@@ -181,6 +201,17 @@ impl<T: Scalar> Converter<T> {
     /// the sensor's unit to the output's ([`SCALE_G_TO_G`], [`SCALE_DEG_PER_S_TO_RAD_PER_S`]),
     /// > 0.
     pub const fn digital(ch: &DigitalChannel, output_per_unit: f64) -> Result<Self, ConfigError> {
+        match Self::digital_parts(ch, output_per_unit) {
+            Ok((coef, min_count, max_count)) => Ok(Self::from_parts(coef, min_count, max_count)),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// [`Converter::digital`]'s general coefficient and count range.
+    const fn digital_parts(
+        ch: &DigitalChannel,
+        output_per_unit: f64,
+    ) -> Result<(CountCoef<T>, i32, i32), ConfigError> {
         if ch.bits < 2 || ch.bits > 32 {
             return Err(ConfigError::BitDepth);
         }
@@ -198,17 +229,26 @@ impl<T: Scalar> Converter<T> {
         let sign = if ch.invert { -1.0 } else { 1.0 };
         let k = sign * output_per_unit / ch.counts_per_unit;
         match CountCoef::from_f64(k, -ch.zero_counts * k) {
-            Some(coef) => Ok(Converter {
-                coef,
-                min_count,
-                max_count,
-            }),
+            Some(coef) => Ok((coef, min_count, max_count)),
             None => Err(ConfigError::NotRepresentable),
         }
     }
 
+    /// The converter of `coef` for counts in `min_count..=max_count`, in its short form
+    /// where that fits.
+    const fn from_parts(coef: CountCoef<T>, min_count: i32, max_count: i32) -> Self {
+        Converter {
+            conversion: match coef.short(min_count, max_count) {
+                Some(s) => Conversion::Short(s),
+                None => Conversion::General(coef),
+            },
+            min_count,
+            max_count,
+        }
+    }
+
     /// Converts one reading; counts outside the sensor's range are an error.
-    #[inline]
+    #[inline(always)]
     pub fn convert(&self, counts: impl Into<i32>) -> Result<T, ReadingError> {
         let counts = counts.into();
         if counts > self.max_count {
@@ -216,12 +256,22 @@ impl<T: Scalar> Converter<T> {
         } else if counts < self.min_count {
             Err(ReadingError::BelowRange)
         } else {
-            Ok(self.coef.apply(counts))
+            Ok(self.apply(counts))
+        }
+    }
+
+    /// `counts` (within the sensor's range) converted: by the 32-bit form where it fits.
+    #[inline(always)]
+    fn apply(&self, counts: i32) -> T {
+        match self.conversion {
+            // Within `min_count..=max_count`, inside `i16` for the short form.
+            Conversion::Short(s) => T::from_raw(s.apply(counts as i16) as i64),
+            Conversion::General(c) => c.apply(counts),
         }
     }
 
     /// Converts one reading, clamping counts outside the sensor's range to it.
-    #[inline]
+    #[inline(always)]
     pub fn convert_clamped(&self, counts: impl Into<i32>) -> T {
         let counts = counts.into();
         // min ≤ max by construction; written out, not `clamp`, so no assertion is linked.
@@ -232,7 +282,7 @@ impl<T: Scalar> Converter<T> {
         } else {
             counts
         };
-        self.coef.apply(c)
+        self.apply(c)
     }
 }
 
@@ -267,6 +317,7 @@ impl<T: Scalar> Converter3<T> {
 
     /// Converts a 3-axis reading `[x, y, z]` of counts (`i16`, `i32`, ...); any channel out
     /// of range is an error.
+    #[inline(always)]
     pub fn convert<C: Into<i32>>(&self, counts: [C; 3]) -> Result<[T; 3], ReadingError> {
         let [cx, cy, cz] = counts;
         let [ax, ay, az] = &self.axes;
@@ -275,6 +326,7 @@ impl<T: Scalar> Converter3<T> {
 
     /// Converts a 3-axis reading `[x, y, z]` of counts, clamping each channel's counts to
     /// its range ([`Converter::convert_clamped`]).
+    #[inline(always)]
     pub fn convert_clamped<C: Into<i32>>(&self, counts: [C; 3]) -> [T; 3] {
         let [cx, cy, cz] = counts;
         let [ax, ay, az] = &self.axes;
@@ -283,5 +335,119 @@ impl<T: Scalar> Converter3<T> {
             ay.convert_clamped(cy),
             az.convert_clamped(cz),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The 32-bit form of a 16-bit format's conversion against the 64-bit general form.
+    use super::*;
+    use fixed::types::{I3F13, I4F12, I6F10, I8F8};
+
+    /// Every count of the channel's range: where the short form is taken, it gives the
+    /// general form's bits. Returns whether it was taken.
+    fn same_bits<T: Scalar>(parts: Result<(CountCoef<T>, i32, i32), ConfigError>) -> bool {
+        let (coef, min, max) = parts.unwrap();
+        let c = Converter::from_parts(coef, min, max);
+        for n in min..=max {
+            assert_eq!(c.apply(n), coef.apply(n), "{n}: {c:?}");
+        }
+        short(&c)
+    }
+
+    fn short<T: Scalar>(c: &Converter<T>) -> bool {
+        matches!(c.conversion, Conversion::Short(_))
+    }
+
+    /// The sensor presets at their own scales, with and without an offset: the short form
+    /// must be taken for each (the case it is for), and give the general bits; other
+    /// channels and scales give the general bits either way.
+    fn channels<T: Scalar>() {
+        let g = SCALE_G_TO_G;
+        let rad = SCALE_DEG_PER_S_TO_RAD_PER_S;
+        let presets = [
+            (DigitalChannel::accel_2g(), g),
+            (DigitalChannel::accel_4g(), g),
+            (DigitalChannel::accel_8g(), g),
+            (DigitalChannel::accel_16g(), g),
+            (DigitalChannel::gyro_250dps(), rad),
+            (DigitalChannel::gyro_500dps(), rad),
+            (DigitalChannel::gyro_1000dps(), rad),
+            (DigitalChannel::gyro_2000dps(), rad),
+        ];
+        for (ch, scale) in presets {
+            for (zero_counts, invert) in [(0.0, false), (-1234.5, true), (321.0, false)] {
+                let ch = DigitalChannel {
+                    zero_counts,
+                    invert,
+                    ..ch
+                };
+                let parts = Converter::<T>::digital_parts(&ch, scale);
+                assert!(same_bits(parts), "short form not taken: {ch:?}");
+            }
+        }
+        let others = [
+            DigitalChannel {
+                zero_counts: 32767.0, // an offset at the full scale
+                ..DigitalChannel::accel_2g()
+            },
+            DigitalChannel {
+                bits: 12,
+                counts_per_unit: 3.3,
+                zero_counts: 17.0,
+                invert: false,
+            },
+        ];
+        // The largest sums: a mantissa near −2^31 (inverted, scale 1.99) and an offset of
+        // −2^15 counts, so that `n · hi` and the bias each approach 2^30 (beyond the
+        // short form's bias bound: the general form must be taken).
+        let edge = DigitalChannel {
+            zero_counts: -32768.0,
+            invert: true,
+            ..DigitalChannel::accel_2g()
+        };
+        // A coefficient so small (2^−18 LSB per count in I8F8) that the rounding term of the
+        // bias alone reaches 2^31 units of the short form.
+        let tiny = DigitalChannel {
+            counts_per_unit: 6.7e7,
+            ..DigitalChannel::accel_2g()
+        };
+        for ch in others.into_iter().chain([edge, tiny]) {
+            for scale in [g, rad, 1.99, 1000.0] {
+                let parts = Converter::<T>::digital_parts(&ch, scale);
+                if parts.is_ok() {
+                    same_bits(parts);
+                }
+            }
+        }
+        // 10- and 12-bit ADCs take the short form; a 24-bit one does not.
+        for (bits, short) in [(10, true), (12, true), (24, false)] {
+            let ch = AnalogChannel {
+                adc_bits: bits,
+                vref_v: 3.3,
+                zero_level_v: 1.65,
+                sensitivity_v_per_unit: 0.3,
+                invert: false,
+            };
+            let parts = Converter::<T>::analog_parts(&ch, g);
+            if short {
+                assert!(same_bits(parts), "short form not taken: {ch:?}");
+            } else {
+                assert!(!same_bits(parts));
+            }
+        }
+    }
+
+    #[test]
+    fn sixteen_bit_short_conversion_gives_the_general_bits() {
+        channels::<I8F8>();
+        channels::<I6F10>();
+        channels::<I4F12>();
+        channels::<I3F13>();
+        // 32-bit formats and floats keep the general form.
+        let wide = Converter::<fixed::types::I16F16>::digital(&DigitalChannel::accel_2g(), 1.0);
+        assert!(!short(&wide.unwrap()));
+        let float = Converter::<f32>::digital(&DigitalChannel::accel_2g(), 1.0);
+        assert!(!short(&float.unwrap()));
     }
 }

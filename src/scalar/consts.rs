@@ -17,7 +17,7 @@
 //! compile time in a `const`, on the host when called at run time.
 
 use super::{Format, Scalar};
-use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64};
+use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64, sat_i16};
 use crate::qmath::shift::{clz_u32, shr_i32, Count};
 use core::marker::PhantomData;
 
@@ -785,6 +785,34 @@ impl<T: Scalar> CountCoef<T> {
         }
     }
 
+    /// The same conversion in 16/32-bit arithmetic ([`ShortCount`]) for a 16-bit format and
+    /// counts within `min_count..=max_count` inside `i16`, when its parts fit; `None`
+    /// otherwise (a 32-bit format or a float, wider counts, a coefficient of 2^14 LSB per
+    /// count or more, or a bias too large for 32 bits at the coefficient's shift).
+    pub(crate) const fn short(&self, min_count: i32, max_count: i32) -> Option<ShortCount> {
+        let Format::Fixed { bits: ..=16, .. } = T::FORMAT else {
+            return None;
+        };
+        if min_count < i16::MIN as i32 || max_count > i16::MAX as i32 || self.shift < 16 {
+            return None;
+        }
+        // |n · hi| ≤ 2^30 and |low >> 16| ≤ 2^15: with |bias_hi| < 2^30 − 2^16 the sum
+        // stays inside i32.
+        let b_hi = self.bias >> 16;
+        let bound = (1 << 30) - (1 << 16);
+        if b_hi <= -bound || b_hi >= bound {
+            return None;
+        }
+        let k = self.shift - 16;
+        Some(ShortCount {
+            mant_hi: (self.mant >> 16) as i16, // |mant| < 2^31
+            mant_lo: (self.mant & 0xFFFF) as u16,
+            bias_lo: (self.bias & 0xFFFF) as u16,
+            bias_hi: b_hi as i32,
+            shift: if k > 31 { 31 } else { k as u8 },
+        })
+    }
+
     /// `n · k + b`, saturating.
     #[inline]
     pub fn apply(&self, n: i32) -> T {
@@ -805,6 +833,31 @@ impl<T: Scalar> CountCoef<T> {
                 T::from_raw(v.clamp(-lim, lim - 1))
             }
         }
+    }
+}
+
+/// A 16-bit format's [`CountCoef`] for counts `n` within `i16`, in 16 × 16 → 32 multiplies
+/// and 32-bit adds: the same bits as [`CountCoef::apply`]'s 64-bit `(n · mant + bias) >>
+/// shift`. With `mant = hi · 2^16 + lo` and `bias` split alike (`lo` parts in `[0, 2^16)`),
+/// `floor((n · mant + bias) / 2^16) = n · hi + bias_hi + floor((n · lo + bias_lo) / 2^16)`:
+/// `|n · lo + bias_lo| < 2^31`, and the sum stays below `2^30 + 2^15 + |bias_hi| < 2^31`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ShortCount {
+    mant_hi: i16,
+    mant_lo: u16,
+    bias_lo: u16,
+    bias_hi: i32,
+    /// `shift − 16`, at most 31 (beyond, the quotient of a sum below 2^31 is the same).
+    shift: u8,
+}
+
+impl ShortCount {
+    /// The raw bits of `n · k + b`, saturated to `i16`.
+    #[inline]
+    pub(crate) fn apply(&self, n: i16) -> i16 {
+        let low = mul_i16_u16_i32(n, self.mant_lo) + self.bias_lo as i32;
+        let high = mul_i16_i16_i32(n, self.mant_hi) + self.bias_hi + (low >> 16);
+        sat_i16(shr_i32(high, self.shift as u32))
     }
 }
 

@@ -29,6 +29,7 @@ mod fixed_impl;
 mod float_impl;
 
 pub(crate) use consts::pow2;
+pub(crate) use consts::ShortCount;
 pub use consts::{Coef, CountCoef, Value};
 
 /// `[f(v[0]), f(v[1]), f(v[2])]`: what `array::map` does, written out so that it is inlined

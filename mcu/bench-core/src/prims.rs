@@ -177,6 +177,19 @@ mod scalar {
             None => [T::ZERO, T::ZERO],
         }
     }
+    /// Three 16-bit gyro counts (±250 deg/s, 131 counts per deg/s) to rad/s, what firmware
+    /// does with every sample before `update`: the counts are the low 16 bits of x, z, d.
+    #[inline(never)]
+    pub fn convert_gyro<T: Scalar>(r: [T; 5]) -> [T; 2] {
+        use inclino::units::{Converter3, DigitalChannel, SCALE_DEG_PER_S_TO_RAD_PER_S};
+        let gyro: Converter3<T> = inclino::const_ok!(Converter3::digital(
+            &DigitalChannel::gyro_250dps(),
+            SCALE_DEG_PER_S_TO_RAD_PER_S
+        ));
+        let counts = [r[0], r[1], r[2]].map(|x| x.to_raw() as i16);
+        let [a, b, c] = gyro.convert_clamped(counts);
+        [a, b.add_s(c)]
+    }
 }
 
 // --- the library's widening multiplies (the AVR asm kernels and their portable twins) ----
@@ -248,6 +261,7 @@ macro_rules! with_scalar {
             ("Scalar::sin_cos", scalar::sin_cos::<$t>),
             ("Scalar::normalize2", scalar::normalize2::<$t>),
             ("Scalar::normalize3", scalar::normalize3::<$t>),
+            ("Converter3::convert_clamped (gyro)", scalar::convert_gyro::<$t>),
             ("qmath::mul::mul_u16_u16_u32 ×16", kern::u16_u16_u32::<$t>),
             ("qmath::mul::mul_i16_i16_i32 ×16", kern::i16_i16_i32::<$t>),
             ("qmath::mul::mul_i16_u16_i32 ×16", kern::i16_u16_i32::<$t>),
