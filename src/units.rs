@@ -37,7 +37,7 @@
 //! ```
 
 use crate::error::{ConfigError, ReadingError};
-use crate::scalar::{CountCoef, Scalar, ShortCount};
+use crate::scalar::{CountCoef, Format, Scalar, ShortCount};
 
 /// Scale for an accelerometer whose sensitivity is given per g, to values in g:
 /// 1.0 (dimensionless; not the standard gravity, see [`STANDARD_GRAVITY_M_PER_S2`]).
@@ -151,6 +151,9 @@ pub struct Converter<T: Scalar> {
 #[derive(Clone, Copy, Debug)]
 enum Conversion<T: Scalar> {
     Short(ShortCount),
+    /// A fixed-point format (32-bit, or 16-bit where [`ShortCount`] does not fit) and
+    /// counts within `i16`: the product from two 16 × 16 → 32 multiplies.
+    Narrow(CountCoef<T>),
     General(CountCoef<T>),
 }
 
@@ -240,6 +243,12 @@ impl<T: Scalar> Converter<T> {
         Converter {
             conversion: match coef.short(min_count, max_count) {
                 Some(s) => Conversion::Short(s),
+                None if matches!(T::FORMAT, Format::Fixed { .. })
+                    && min_count >= i16::MIN as i32
+                    && max_count <= i16::MAX as i32 =>
+                {
+                    Conversion::Narrow(coef)
+                }
                 None => Conversion::General(coef),
             },
             min_count,
@@ -266,6 +275,7 @@ impl<T: Scalar> Converter<T> {
         match self.conversion {
             // Within `min_count..=max_count`, inside `i16` for the short form.
             Conversion::Short(s) => T::from_raw(s.apply(counts as i16) as i64),
+            Conversion::Narrow(c) => c.apply_i16(counts as i16),
             Conversion::General(c) => c.apply(counts),
         }
     }
@@ -438,13 +448,42 @@ mod tests {
         }
     }
 
+    /// 32-bit formats: the narrow form (counts within `i16`) for every count of the sensor
+    /// presets, with offsets, gives the general form's bits.
+    fn wide_channels<T: Scalar>() {
+        let presets = [
+            (DigitalChannel::accel_2g(), SCALE_G_TO_G),
+            (DigitalChannel::accel_16g(), SCALE_G_TO_G),
+            (DigitalChannel::gyro_250dps(), SCALE_DEG_PER_S_TO_RAD_PER_S),
+            (DigitalChannel::gyro_2000dps(), SCALE_DEG_PER_S_TO_RAD_PER_S),
+        ];
+        for (ch, scale) in presets {
+            for (zero_counts, invert) in [(0.0, false), (-32768.0, true), (321.0, false)] {
+                let ch = DigitalChannel {
+                    zero_counts,
+                    invert,
+                    ..ch
+                };
+                let (coef, min, max) = Converter::<T>::digital_parts(&ch, scale).unwrap();
+                let c = Converter::from_parts(coef, min, max);
+                assert!(matches!(c.conversion, Conversion::Narrow(_)), "{ch:?}");
+                for n in min..=max {
+                    assert_eq!(c.apply(n), coef.apply(n), "{n}: {c:?}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn sixteen_bit_short_conversion_gives_the_general_bits() {
         channels::<I8F8>();
         channels::<I6F10>();
         channels::<I4F12>();
         channels::<I3F13>();
-        // 32-bit formats and floats keep the general form.
+        wide_channels::<fixed::types::I16F16>();
+        wide_channels::<fixed::types::I8F24>();
+        wide_channels::<fixed::types::I4F28>();
+        // 32-bit formats take the narrow form, floats the general one.
         let wide = Converter::<fixed::types::I16F16>::digital(&DigitalChannel::accel_2g(), 1.0);
         assert!(!short(&wide.unwrap()));
         let float = Converter::<f32>::digital(&DigitalChannel::accel_2g(), 1.0);

@@ -17,8 +17,8 @@
 //! compile time in a `const`, on the host when called at run time.
 
 use super::{Format, Scalar};
-use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64, sat_i16};
-use crate::qmath::shift::{clz_u32, shr_i32, Count};
+use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64, sat_i16, sat_i32};
+use crate::qmath::shift::{clz_u32, shr_i32, shr_i64, Count};
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -811,6 +811,29 @@ impl<T: Scalar> CountCoef<T> {
             bias_hi: b_hi as i32,
             shift: if k > 31 { 31 } else { k as u8 },
         })
+    }
+
+    /// [`CountCoef::apply`] of a count within `i16` for a fixed-point format: the product
+    /// `n · mant` from two 16 × 16 → 32 multiplies (`mant`'s high and low halves), summed
+    /// with the bias in 64 bits. The same bits, without a 64-bit multiply.
+    #[inline]
+    pub(crate) fn apply_i16(&self, n: i16) -> T {
+        match T::FORMAT {
+            Format::Fixed { bits, .. } => {
+                // |mant| < 2^31: the high half fits i16; |n · mant| < 2^46 and |bias| < 9e18,
+                // so the sum is exact (as the general form's).
+                let hi = mul_i16_i16_i32(n, (self.mant >> 16) as i16) as i64;
+                let lo = mul_i16_u16_i32(n, (self.mant & 0xFFFF) as u16) as i64;
+                let v = shr_i64((hi << 16) + lo + self.bias, self.shift);
+                if bits <= 16 {
+                    let lim = 1i64 << (bits - 1);
+                    T::from_raw(v.clamp(-lim, lim - 1))
+                } else {
+                    T::from_raw(sat_i32(v) as i64)
+                }
+            }
+            Format::F32 | Format::F64 => self.apply(n as i32),
+        }
     }
 
     /// `n · k + b`, saturating.
