@@ -913,12 +913,19 @@ mod tests {
         *s >> 11
     }
 
-    /// Every way to make a fixed-point coefficient keeps its shift at most 126: the kernels
-    /// read the shift as one byte on AVR (`qmath::shift::Count`).
+    /// Every way to make a fixed-point coefficient gives zero or a normalized mantissa
+    /// (`|mant|` in `[2^(mb−1), 2^mb)`), what `min_one`'s clamp relies on, with its shift at
+    /// most 126 (the kernels read the shift as one byte on AVR: `qmath::shift::Count`); and
+    /// `from_f64` rounds to the nearest coefficient.
     #[test]
-    fn fixed_point_shifts_fit_a_byte() {
+    fn fixed_point_coefficients_are_normalized_with_byte_shifts() {
         fn check<T: Scalar>(c: Coef<T>) {
+            let Format::Fixed { bits, .. } = T::FORMAT else {
+                unreachable!()
+            };
+            let m = c.mant.unsigned_abs();
             assert!(c.shift <= 126, "{c:?}");
+            assert!(c == Coef::ZERO || m >> (mant_bits(bits) - 1) == 1, "{c:?}");
         }
         /// The coefficients of `x` and `num/den` and what the step makes of them; `false`
         /// when `T` cannot hold either.
@@ -927,14 +934,32 @@ mod tests {
             else {
                 return false;
             };
+            // Nearest: within half a unit of the mantissa's last place, or zero for a value
+            // below the smallest normalized coefficient.
+            if a == Coef::ZERO {
+                let Format::Fixed { bits, .. } = T::FORMAT else {
+                    unreachable!()
+                };
+                let smallest = pow2(mant_bits(bits) as i32 - 1 - 126);
+                assert!(x.abs() < smallest, "{x} made zero");
+            } else {
+                let err = (a.to_f64() - x).abs();
+                assert!(err <= pow2(-(a.shift as i32) - 1), "{x}: {a:?}");
+            }
+            let mut d = a;
+            for _ in 0..130 {
+                d = d.double();
+                check(d);
+            }
             let made = [
                 a,
                 b,
                 a.times(b),
                 a.times(a).times(a),
-                a.double(),
                 a.min_one(),
                 a.mul_count(n),
+                a.step_fraction(b),
+                Coef::from_value(T::from_raw(n as i16 as i64)),
             ];
             made.into_iter().for_each(check);
             true
@@ -957,73 +982,6 @@ mod tests {
         let tiny = Coef::<I6F10>::from_ratio(1, u32::MAX).unwrap();
         check(tiny);
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
-    }
-
-    /// Every way to make a fixed-point coefficient gives zero or a normalized mantissa
-    /// (`|mant|` in `[2^(mb−1), 2^mb)`), what the step fractions' clamp to one relies on; and
-    /// `from_f64` rounds to the nearest coefficient.
-    #[test]
-    fn fixed_point_coefficients_are_normalized() {
-        fn check<T: Scalar>(c: Coef<T>) {
-            let Format::Fixed { bits, .. } = T::FORMAT else {
-                unreachable!()
-            };
-            let mb = mant_bits(bits);
-            let m = c.mant.unsigned_abs();
-            assert!(
-                c == Coef::ZERO || (m >> (mb - 1) == 1 && c.shift <= 126),
-                "{c:?}"
-            );
-        }
-        fn made_from<T: Scalar>(x: f64, num: u32, den: u32, n: u32) -> bool {
-            let (Some(a), Some(b)) = (Coef::<T>::from_f64(x), Coef::<T>::from_ratio(num, den))
-            else {
-                return false;
-            };
-            // Nearest: within half a unit of the mantissa's last place, or zero for a value
-            // below the smallest normalized coefficient.
-            let err = (a.to_f64() - x).abs();
-            if a == Coef::ZERO {
-                let Format::Fixed { bits, .. } = T::FORMAT else {
-                    unreachable!()
-                };
-                let smallest = pow2(mant_bits(bits) as i32 - 1 - 126);
-                assert!(x.abs() < smallest, "{x} made zero");
-            } else {
-                assert!(err <= pow2(-(a.shift as i32) - 1), "{x}: {a:?}");
-            }
-            let mut d = a;
-            for _ in 0..130 {
-                d = d.double();
-                check(d);
-            }
-            let made = [
-                a,
-                b,
-                a.times(b),
-                a.times(a).times(a),
-                a.min_one(),
-                a.mul_count(n),
-                a.step_fraction(b),
-                Coef::from_value(T::from_raw(n as i16 as i64)),
-            ];
-            made.into_iter().for_each(check);
-            true
-        }
-        let mut seed = 17u64;
-        let mut made = [0; 2];
-        for _ in 0..5_000 {
-            let r = lcg(&mut seed);
-            // Values from 2^-140 to 2^20, both signs.
-            let e = (r % 161) as i32 - 140;
-            let x = pow2(e) * (1.0 + (r >> 12) as f64 / (1u64 << 41) as f64);
-            let x = if r & 1 == 0 { x } else { -x };
-            let (num, den) = ((r >> 7) as u32 | 1, (r >> 23) as u32 | 1);
-            let n = (r >> 40) as u32;
-            made[0] += made_from::<I6F10>(x, num, den, n) as u32;
-            made[1] += made_from::<I16F16>(x, num, den, n) as u32;
-        }
-        assert!(made.iter().all(|&m| m > 2_500), "{made:?}");
     }
 
     /// A 16-bit format's `from_value` and `double`, in 32-bit arithmetic, give the bits of
