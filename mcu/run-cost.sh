@@ -196,7 +196,7 @@ rv32() {
     done
 }
 
-rm -f "$OUT"/runs-*.tsv "$OUT/avr-nofit.txt" "$OUT/float-check.txt"
+rm -f "$OUT"/runs-*.tsv "$OUT/avr-nofit.txt" "$OUT/float-check.txt" "$OUT/wide-check.txt"
 pids=""
 for chip in $CHIPS; do
     say "$chip: build and run its images"
@@ -241,6 +241,31 @@ for chip in $CHIPS; do
     fi
 done
 cat "$OUT/float-check.txt" 2>/dev/null || true
+
+# No 64-bit integer routine in a 16-bit format's image (I6F10, I4F12: base, estimator and
+# timer-fed images; mcu/check-no-wide.sh prints the offending symbols).
+say "64-bit-routine check of the 16-bit images"
+for chip in $CHIPS; do
+    case $chip in m0) pre=m0 nmt=nm name=cortex-m0 ;; rv32) pre=rv32 nmt=nm name=rv32imc ;;
+        avr) pre="atmega328p atmega1284p" nmt=avr-nm name=AVR ;; *) continue ;; esac
+    elfs=""
+    for p in $pre; do
+        for f in "$OUT"/elf/"$p"-base-i6f10* "$OUT"/elf/"$p"-base-i4f12* \
+            "$OUT"/elf/"$p"-est-i6f10-* "$OUT"/elf/"$p"-est-i4f12-* \
+            "$OUT"/elf/"$p"-tick-i6f10-* "$OUT"/elf/"$p"-tick-i4f12-*; do
+            [ -f "$f" ] && elfs="$elfs $f"
+        done
+    done
+    n=$(echo $elfs | wc -w)
+    # shellcheck disable=SC2086
+    if [ "$n" -gt 0 ] && sh "$MCU/check-no-wide.sh" "$nmt" $elfs; then
+        echo "$name: $n 16-bit images (base, estimator, timer-fed), none links a 64-bit routine" >>"$OUT/wide-check.txt"
+    elif [ "$n" -gt 0 ]; then
+        echo "!! $name: a 16-bit image links a 64-bit integer routine (symbols above)"
+        fail=1
+    fi
+done
+cat "$OUT/wide-check.txt" 2>/dev/null || true
 [ "$fail" = 0 ] || exit 1
 
 # --- 4. report: compare checksums with the host, write cost.csv and docs/COST.md ---------

@@ -8,7 +8,8 @@
 //!        cost-report <cost dir> <markdown out>
 //!   <cost dir>/runs.tsv: chip, image, variant, log file, text, data, bss (tab separated),
 //!   written by mcu/run-cost.sh; <cost dir>/env.txt: free text (tool versions);
-//!   <cost dir>/float-check.txt: the outcome of mcu/check-no-float.sh, one line per chip.
+//!   <cost dir>/float-check.txt: the outcome of mcu/check-no-float.sh, one line per chip;
+//!   <cost dir>/wide-check.txt: the outcome of mcu/check-no-wide.sh, one line per chip.
 use bench_core::{Harness, Image, Kind, Label, PrecId, N};
 use std::collections::BTreeMap;
 use std::fmt::{self, Write as _};
@@ -170,6 +171,7 @@ fn main() {
 
     let envtext = fs::read_to_string(format!("{dir}/env.txt")).unwrap_or_default();
     let floats = fs::read_to_string(format!("{dir}/float-check.txt")).unwrap_or_default();
+    let wides = fs::read_to_string(format!("{dir}/wide-check.txt")).unwrap_or_default();
     let nofit = fs::read_to_string(format!("{dir}/avr-nofit.txt")).unwrap_or_default();
     if !crashes.is_empty() {
         eprintln!("\n!!!!!!!!!! FIRMWARE THAT DID NOT FINISH (listed in the report) !!!!!!!!!!");
@@ -185,6 +187,7 @@ fn main() {
         checked,
         envtext: &envtext,
         floats: &floats,
+        wides: &wides,
         nofit: &nofit,
         crashes: &crashes,
         errors: &errors,
@@ -467,6 +470,7 @@ struct Ctx<'a> {
     checked: usize,
     envtext: &'a str,
     floats: &'a str,
+    wides: &'a str,
     nofit: &'a str,
     crashes: &'a [String],
     errors: &'a [String],
@@ -571,6 +575,22 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
         )?;
         writeln!(w)?;
         for l in c.floats.lines().filter(|l| !l.trim().is_empty()) {
+            writeln!(w, "- {}", l.trim())?;
+        }
+        writeln!(w)?;
+    }
+    if !c.wides.trim().is_empty() {
+        writeln!(
+            w,
+            "No 64-bit integer routine in the 16-bit images (`mcu/check-no-wide.sh`: `nm` of every"
+        )?;
+        writeln!(
+            w,
+            "I6F10 and I4F12 base, estimator and timer-fed image against the 64-bit multiply, shift,"
+        )?;
+        writeln!(w, "division and compare routines):")?;
+        writeln!(w)?;
+        for l in c.wides.lines().filter(|l| !l.trim().is_empty()) {
             writeln!(w, "- {}", l.trim())?;
         }
         writeln!(w)?;
