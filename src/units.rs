@@ -135,9 +135,10 @@ impl DigitalChannel {
 /// Converts raw counts of one channel to a value of `T` (unit chosen by the
 /// constructor's `scale`). Out-of-range values of `T` saturate.
 ///
-/// In a 16-bit format with counts of at most 16 bits (the sensor presets, ADCs up to 15
-/// bits) a reading costs two 16 × 16 → 32 multiplies and 32-bit adds; otherwise one 64-bit
-/// product. Built in a `const` item, the other form is not linked. The same bits either way.
+/// With counts of at most 16 bits (the sensor presets, ADCs up to 15 bits) a reading costs
+/// two 16 × 16 → 32 multiplies: with 32-bit adds in a 16-bit format, summed in 64 bits in a
+/// 32-bit one; wider counts take one 64-bit product. Built in a `const` item, the forms it
+/// does not use are not linked. The same bits in every form.
 #[derive(Clone, Copy, Debug)]
 pub struct Converter<T: Scalar> {
     conversion: Conversion<T>,
@@ -145,9 +146,10 @@ pub struct Converter<T: Scalar> {
     max_count: i32,
 }
 
-/// A channel's conversion: in 16/32-bit arithmetic where it fits (a 16-bit format and
-/// counts within `i16`: [`CountCoef::short`]), else the general 64-bit form. One of the two
-/// is stored, so a converter is no larger in RAM than the general form alone.
+/// A channel's conversion, in the cheapest of three forms that fits: 16/32-bit arithmetic
+/// (a 16-bit format and counts within `i16`: [`CountCoef::short`]), two 16-bit products
+/// summed in 64 bits (counts within `i16`), or the general 64-bit product. One form is
+/// stored, so a converter is a tag larger in RAM than the general form alone.
 #[derive(Clone, Copy, Debug)]
 enum Conversion<T: Scalar> {
     Short(ShortCount),
