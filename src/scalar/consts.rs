@@ -814,17 +814,25 @@ impl<T: Scalar> CountCoef<T> {
     }
 
     /// [`CountCoef::apply`] of a count within `i16` for a fixed-point format: the product
-    /// `n · mant` from two 16 × 16 → 32 multiplies (`mant`'s high and low halves), summed
-    /// with the bias in 64 bits. The same bits, without a 64-bit multiply.
+    /// `n · mant` from two 16 × 16 → 32 multiplies (`mant`'s high and low halves), as
+    /// [`ShortCount`] forms it, with the bias's high part in 64 bits. The same bits, without
+    /// a 64-bit multiply, and with a 64-bit shift 16 bits shorter.
     #[inline]
     pub(crate) fn apply_i16(&self, n: i16) -> T {
         match T::FORMAT {
             Format::Fixed { bits, .. } => {
-                // |mant| < 2^31: the high half fits i16; |n · mant| < 2^46 and |bias| < 9e18,
-                // so the sum is exact (as the general form's).
-                let hi = mul_i16_i16_i32(n, (self.mant >> 16) as i16) as i64;
-                let lo = mul_i16_u16_i32(n, (self.mant & 0xFFFF) as u16) as i64;
-                let v = shr_i64((hi << 16) + lo + self.bias, self.shift);
+                // n · mant + bias = (hi + bias_hi) · 2^16 + low, with |mant| < 2^31 (the high
+                // half fits i16), |hi| ≤ 2^30, 0 ≤ bias_lo < 2^16, |low| < 2^31, and
+                // |bias_hi| < 2^47: every sum exact.
+                let hi = mul_i16_i16_i32(n, (self.mant >> 16) as i16);
+                let low =
+                    mul_i16_u16_i32(n, (self.mant & 0xFFFF) as u16) + (self.bias & 0xFFFF) as i32;
+                let bias_hi = self.bias >> 16;
+                let v = if self.shift >= 16 {
+                    shr_i64((hi + (low >> 16)) as i64 + bias_hi, self.shift - 16)
+                } else {
+                    shr_i64(((hi as i64 + bias_hi) << 16) + low as i64, self.shift)
+                };
                 if bits <= 16 {
                     let lim = 1i64 << (bits - 1);
                     T::from_raw(v.clamp(-lim, lim - 1))
