@@ -43,7 +43,7 @@ fi
 # The figures must all come from one state of the sources (checked again at the end).
 fingerprint() {
     (cd "$ROOT" && find Cargo.toml Cargo.lock src mcu/Cargo.toml mcu/Cargo.lock mcu/bench-core mcu/data \
-        mcu/cost-report mcu/check-no-float.sh mcu/m0-fw mcu/avr-fw mcu/rv32-fw -type f -not -path '*/target/*' | sort | xargs cat | cksum)
+        mcu/cost-report mcu/check-symbols.sh mcu/m0-fw mcu/avr-fw mcu/rv32-fw -type f -not -path '*/target/*' | sort | xargs cat | cksum)
 }
 FP=$(fingerprint)
 rm -rf "$OUT/logs" "$OUT/elf"
@@ -219,53 +219,47 @@ for chip in $CHIPS; do
 done
 [ "$fail" = 0 ] || exit 1
 
-# No floating point in a fixed-point image: every Q-format base, estimator and timer-fed
-# image, on every chip (mcu/check-no-float.sh prints the offending symbols).
-say "float-symbol check of the Q-format images"
-for chip in $CHIPS; do
-    case $chip in m0) pre=m0 nmt=nm name=cortex-m0 ;; rv32) pre=rv32 nmt=nm name=rv32imc ;;
-        avr) pre="atmega328p atmega1284p" nmt=avr-nm name=AVR ;; *) continue ;; esac
-    elfs=""
-    for p in $pre; do
-        for f in "$OUT"/elf/"$p"-base-i* "$OUT"/elf/"$p"-est-i* "$OUT"/elf/"$p"-tick-i*; do
-            [ -f "$f" ] && elfs="$elfs $f"
+# Symbol checks of the fixed-point images on every chip (mcu/check-symbols.sh prints the
+# offending symbols). check KIND OUTFILE WHAT PASSED FAILED PATTERN...: runs the KIND check
+# on the images whose names (after the chip prefix) match a PATTERN, and writes one line per
+# chip to OUTFILE ("<chip>: <n> WHAT, PASSED").
+check() {
+    kind=$1 file=$2 what=$3 passed=$4 failed=$5
+    shift 5
+    for chip in $CHIPS; do
+        case $chip in m0) pre=m0 nmt=nm name=cortex-m0 ;; rv32) pre=rv32 nmt=nm name=rv32imc ;;
+            avr) pre="atmega328p atmega1284p" nmt=avr-nm name=AVR ;; *) continue ;; esac
+        elfs=""
+        for p in $pre; do
+            for pat in "$@"; do
+                for f in "$OUT"/elf/"$p"-$pat; do
+                    [ -f "$f" ] && elfs="$elfs $f"
+                done
+            done
         done
+        n=$(echo $elfs | wc -w)
+        # shellcheck disable=SC2086
+        if [ "$n" -gt 0 ] && sh "$MCU/check-symbols.sh" "$kind" "$nmt" $elfs; then
+            echo "$name: $n $what, $passed" >>"$OUT/$file"
+        elif [ "$n" -gt 0 ]; then
+            echo "!! $name: $failed (symbols above)"
+            fail=1
+        fi
     done
-    n=$(echo $elfs | wc -w)
-    # shellcheck disable=SC2086
-    if [ "$n" -gt 0 ] && sh "$MCU/check-no-float.sh" "$nmt" $elfs; then
-        echo "$name: $n Q-format images (base, estimator, timer-fed), none links a float symbol" >>"$OUT/float-check.txt"
-    elif [ "$n" -gt 0 ]; then
-        echo "!! $name: a Q-format image links floating point (symbols above)"
-        fail=1
-    fi
-done
-cat "$OUT/float-check.txt" 2>/dev/null || true
+    cat "$OUT/$file" 2>/dev/null || true
+}
 
-# No 64-bit integer routine in a 16-bit format's image (I6F10, I4F12: base, estimator and
-# timer-fed images; mcu/check-no-wide.sh prints the offending symbols).
+# No floating point in a fixed-point image: every Q-format base, estimator and timer-fed image.
+say "float-symbol check of the Q-format images"
+check float float-check.txt "Q-format images (base, estimator, timer-fed)" \
+    "none links a float symbol" "a Q-format image links floating point" \
+    "base-i*" "est-i*" "tick-i*"
+
+# No 64-bit integer routine in a 16-bit format's image (I6F10, I4F12).
 say "64-bit-routine check of the 16-bit images"
-for chip in $CHIPS; do
-    case $chip in m0) pre=m0 nmt=nm name=cortex-m0 ;; rv32) pre=rv32 nmt=nm name=rv32imc ;;
-        avr) pre="atmega328p atmega1284p" nmt=avr-nm name=AVR ;; *) continue ;; esac
-    elfs=""
-    for p in $pre; do
-        for f in "$OUT"/elf/"$p"-base-i6f10* "$OUT"/elf/"$p"-base-i4f12* \
-            "$OUT"/elf/"$p"-est-i6f10-* "$OUT"/elf/"$p"-est-i4f12-* \
-            "$OUT"/elf/"$p"-tick-i6f10-* "$OUT"/elf/"$p"-tick-i4f12-*; do
-            [ -f "$f" ] && elfs="$elfs $f"
-        done
-    done
-    n=$(echo $elfs | wc -w)
-    # shellcheck disable=SC2086
-    if [ "$n" -gt 0 ] && sh "$MCU/check-no-wide.sh" "$nmt" $elfs; then
-        echo "$name: $n 16-bit images (base, estimator, timer-fed), none links a 64-bit routine" >>"$OUT/wide-check.txt"
-    elif [ "$n" -gt 0 ]; then
-        echo "!! $name: a 16-bit image links a 64-bit integer routine (symbols above)"
-        fail=1
-    fi
-done
-cat "$OUT/wide-check.txt" 2>/dev/null || true
+check wide wide-check.txt "16-bit images (base, estimator, timer-fed)" \
+    "none links a 64-bit routine" "a 16-bit image links a 64-bit integer routine" \
+    "base-i6f10*" "base-i4f12*" "est-i6f10-*" "est-i4f12-*" "tick-i6f10-*" "tick-i4f12-*"
 [ "$fail" = 0 ] || exit 1
 
 # --- 4. report: compare checksums with the host, write cost.csv and docs/COST.md ---------

@@ -424,7 +424,12 @@ mod tests {
             counts_per_unit: 6.7e7,
             ..DigitalChannel::accel_2g()
         };
-        for ch in others.into_iter().chain([edge, tiny]) {
+        // A coefficient so large (2^15.6 LSB per count in I6F10) that the shift is below 16.
+        let huge = DigitalChannel {
+            counts_per_unit: 0.02,
+            ..DigitalChannel::accel_2g()
+        };
+        for ch in others.into_iter().chain([edge, tiny, huge]) {
             for scale in [g, rad, 1.99, 1000.0] {
                 let parts = Converter::<T>::digital_parts(&ch, scale);
                 if parts.is_ok() {
@@ -432,22 +437,21 @@ mod tests {
                 }
             }
         }
-        // 10- and 12-bit ADCs take the short form; a 24-bit one does not.
-        for (bits, short) in [(10, true), (12, true), (24, false)] {
-            let ch = AnalogChannel {
-                adc_bits: bits,
-                vref_v: 3.3,
-                zero_level_v: 1.65,
-                sensitivity_v_per_unit: 0.3,
-                invert: false,
-            };
-            let parts = Converter::<T>::analog_parts(&ch, g);
-            if short {
-                assert!(same_bits(parts), "short form not taken: {ch:?}");
-            } else {
-                assert!(!same_bits(parts));
-            }
+        // 10- and 12-bit ADCs take the short form; a 24-bit one (counts beyond i16) the
+        // general one.
+        let adc = |adc_bits| AnalogChannel {
+            adc_bits,
+            vref_v: 3.3,
+            zero_level_v: 1.65,
+            sensitivity_v_per_unit: 0.3,
+            invert: false,
+        };
+        for bits in [10, 12] {
+            let parts = Converter::<T>::analog_parts(&adc(bits), g);
+            assert!(same_bits(parts), "short form not taken: {bits}-bit ADC");
         }
+        let wide = Converter::<T>::analog(&adc(24), g).unwrap();
+        assert!(matches!(wide.conversion, Conversion::General(_)));
     }
 
     /// 32-bit formats: the narrow form (counts within `i16`) for every count of the sensor

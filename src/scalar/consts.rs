@@ -824,9 +824,8 @@ impl<T: Scalar> CountCoef<T> {
                 // n · mant + bias = (hi + bias_hi) · 2^16 + low, with |mant| < 2^31 (the high
                 // half fits i16), |hi| ≤ 2^30, 0 ≤ bias_lo < 2^16, |low| < 2^31, and
                 // |bias_hi| < 2^47: every sum exact.
-                let hi = mul_i16_i16_i32(n, (self.mant >> 16) as i16);
-                let low =
-                    mul_i16_u16_i32(n, (self.mant & 0xFFFF) as u16) + (self.bias & 0xFFFF) as i32;
+                let (mant_hi, mant_lo) = ((self.mant >> 16) as i16, (self.mant & 0xFFFF) as u16);
+                let (hi, low) = split_product(n, mant_hi, mant_lo, (self.bias & 0xFFFF) as u16);
                 let bias_hi = self.bias >> 16;
                 let v = if self.shift >= 16 {
                     shr_i64((hi + (low >> 16)) as i64 + bias_hi, self.shift - 16)
@@ -840,6 +839,7 @@ impl<T: Scalar> CountCoef<T> {
                     T::from_raw(sat_i32(v) as i64)
                 }
             }
+            // Not chosen for floats (the converter keeps the general form): the same result.
             Format::F32 | Format::F64 => self.apply(n as i32),
         }
     }
@@ -886,10 +886,22 @@ impl ShortCount {
     /// The raw bits of `n · k + b`, saturated to `i16`.
     #[inline]
     pub(crate) fn apply(&self, n: i16) -> i16 {
-        let low = mul_i16_u16_i32(n, self.mant_lo) + self.bias_lo as i32;
-        let high = mul_i16_i16_i32(n, self.mant_hi) + self.bias_hi + (low >> 16);
-        sat_i16(shr_i32(high, self.shift as u32))
+        let (hi, low) = split_product(n, self.mant_hi, self.mant_lo, self.bias_lo);
+        sat_i16(shr_i32(hi + self.bias_hi + (low >> 16), self.shift as u32))
     }
+}
+
+/// `(n · hi, n · lo + bias_lo)` for `mant = hi · 2^16 + lo` (`lo` in `[0, 2^16)`): two
+/// 16 × 16 → 32 products, `|n · hi| ≤ 2^30` and `|n · lo + bias_lo| < 2^31`, so that
+/// `n · mant + bias = (n · hi + bias_hi) · 2^16 + (n · lo + bias_lo)` and its quotient by
+/// 2^16 is `n · hi + bias_hi + ((n · lo + bias_lo) >> 16)`: what [`ShortCount`] and
+/// [`CountCoef::apply_i16`] both form.
+#[inline(always)]
+fn split_product(n: i16, mant_hi: i16, mant_lo: u16, bias_lo: u16) -> (i32, i32) {
+    (
+        mul_i16_i16_i32(n, mant_hi),
+        mul_i16_u16_i32(n, mant_lo) + bias_lo as i32,
+    )
 }
 
 #[cfg(test)]

@@ -8,8 +8,8 @@
 //!        cost-report <cost dir> <markdown out>
 //!   <cost dir>/runs.tsv: chip, image, variant, log file, text, data, bss (tab separated),
 //!   written by mcu/run-cost.sh; <cost dir>/env.txt: free text (tool versions);
-//!   <cost dir>/float-check.txt: the outcome of mcu/check-no-float.sh, one line per chip;
-//!   <cost dir>/wide-check.txt: the outcome of mcu/check-no-wide.sh, one line per chip.
+//!   <cost dir>/float-check.txt, wide-check.txt: the outcomes of `mcu/check-symbols.sh float`
+//!   and `wide`, one line per chip.
 use bench_core::{Harness, Image, Kind, Label, PrecId, N};
 use std::collections::BTreeMap;
 use std::fmt::{self, Write as _};
@@ -479,6 +479,20 @@ struct Ctx<'a> {
 const FLASH_328P: u64 = 32 * 1024;
 const SRAM_328P: u64 = 2 * 1024;
 
+/// A symbol check's outcome (one line per chip, as `run-cost.sh` wrote it) under its
+/// heading; nothing when the check did not run.
+fn symbol_check(w: &mut String, heading: &str, outcome: &str) -> fmt::Result {
+    if outcome.trim().is_empty() {
+        return Ok(());
+    }
+    writeln!(w, "{heading}")?;
+    writeln!(w)?;
+    for l in outcome.lines().filter(|l| !l.trim().is_empty()) {
+        writeln!(w, "- {}", l.trim())?;
+    }
+    writeln!(w)
+}
+
 fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
     let rows = c.rows;
     let mut md = String::new();
@@ -567,34 +581,20 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
         }
     }
     writeln!(w)?;
-    if !c.floats.trim().is_empty() {
-        writeln!(w, "No floating point in the fixed-point images (`mcu/check-no-float.sh`: `nm` of every Q-format")?;
-        writeln!(
-            w,
-            "base, estimator and timer-fed image against the soft-float and libm symbol families):"
-        )?;
-        writeln!(w)?;
-        for l in c.floats.lines().filter(|l| !l.trim().is_empty()) {
-            writeln!(w, "- {}", l.trim())?;
-        }
-        writeln!(w)?;
-    }
-    if !c.wides.trim().is_empty() {
-        writeln!(
-            w,
-            "No 64-bit integer routine in the 16-bit images (`mcu/check-no-wide.sh`: `nm` of every"
-        )?;
-        writeln!(
-            w,
-            "I6F10 and I4F12 base, estimator and timer-fed image against the 64-bit multiply, shift,"
-        )?;
-        writeln!(w, "division and compare routines):")?;
-        writeln!(w)?;
-        for l in c.wides.lines().filter(|l| !l.trim().is_empty()) {
-            writeln!(w, "- {}", l.trim())?;
-        }
-        writeln!(w)?;
-    }
+    symbol_check(
+        w,
+        "No floating point in the fixed-point images (`mcu/check-symbols.sh float`: `nm` of every \
+         Q-format\nbase, estimator and timer-fed image against the soft-float and libm symbol \
+         families):",
+        c.floats,
+    )?;
+    symbol_check(
+        w,
+        "No 64-bit integer routine in the 16-bit images (`mcu/check-symbols.sh wide`: `nm` of \
+         every\nI6F10 and I4F12 base, estimator and timer-fed image against the 64-bit multiply, \
+         shift,\ndivision and compare routines):",
+        c.wides,
+    )?;
     if !c.crashes.is_empty() {
         writeln!(
             w,
