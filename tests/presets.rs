@@ -6,7 +6,7 @@ mod common;
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::presets::{self, ArticleSeed, PlainRotation, Preset, Recommended, Tuned, Visitor};
-use inclino::{const_ok, Config, Output, Scalar, TickClock, TiltFilter};
+use inclino::{const_ok, Article, ModeConfig, Output, Scalar, TickClock, TiltFilter};
 
 // Each preset in a `const` for f32, f64, I16F16 and I6F10: that these compile is the test
 // (a preset whose constants did not fit would be a compile error here).
@@ -191,9 +191,24 @@ fn preset_names_and_settings() {
             "recommended"
         ]
     );
-    assert_eq!(Preset::Article.config(), Config::ARTICLE);
-    assert_eq!(Preset::Article.config(), Config::default());
-    assert_eq!(Preset::Tuned.config(), Config::ROTATION);
-    assert_eq!(Preset::Tuned.config(), Config::rotation());
-    assert_eq!(Preset::Recommended.config(), Config::RECOMMENDED);
+    // `Config::ARTICLE`, `ROTATION` and `RECOMMENDED` are the presets' settings by
+    // definition; the article mode's own constructor, `Article::seed`, must hold the same
+    // settings as the article preset.
+    fn seed_is_the_preset<T: Scalar>() {
+        let ModeConfig::Article {
+            form,
+            rz_threshold,
+            axis_map,
+        } = Preset::Article.config().mode
+        else {
+            panic!("the article preset is not in the article mode");
+        };
+        let preset = Article::<T>::new(form, rz_threshold, axis_map).unwrap();
+        assert_eq!(Article::<T>::seed(), preset, "{}", common::type_name::<T>());
+    }
+    seed_is_the_preset::<f32>();
+    seed_is_the_preset::<f64>();
+    seed_is_the_preset::<I16F16>();
+    seed_is_the_preset::<I6F10>();
+    seed_is_the_preset::<I4F12>();
 }
