@@ -26,7 +26,7 @@
 //! | [`mul_u16_u16_u32`] | `mul_u16_u16_u32_avr` | [`mul_u16_u16_u32_portable`] |
 //! | [`mul_i16_u16_i32`] | `mul_i16_u16_i32_avr` | [`mul_i16_u16_i32_portable`] |
 //! | [`mul_i32_i16_hi`] | `mul_i32_i16_hi_avr` (the two asm kernels above) | [`mul_i32_i16_hi_portable`] |
-//! | [`mul_i32_i32_i64`] | the four 16×16 kernels above | [`mul_i32_i32_i64_portable`] |
+//! | [`mul_i32_i32_i64`] | `mul_i32_i32_i64_avr` | [`mul_i32_i32_i64_portable`] |
 //!
 //! [`mul_q_i16`] (rounded, saturating Q-format product) has no twin of its own: it is
 //! [`mul_i16_i16_i32`] followed by a rounded shift and a clamp in plain Rust.
@@ -39,7 +39,9 @@
 //! multiplies clobber it), and excludes the moves the compiler adds to place the operands
 //! in `r20`–`r23` (at most 4 instructions, often fewer). [`mul_i32_i16_hi`] is one signed
 //! and one signed×unsigned kernel plus a 32-bit add and a 16-bit arithmetic shift (taking
-//! the high half is a register choice): about 55 cycles with the moves between the two. On
+//! the high half is a register choice): about 55 cycles with the moves between the two.
+//! Signed 32×32→64, 84 instructions, 94 to 100 cycles (by the signs), with the same
+//! 3 cycles of the contract, plus a call (it is out of line: [`mul_i32_i32_i64`]). On
 //! the Cortex-M0 the twins are used: one `muls` (1 cycle on the single-cycle multiplier
 //! option) per 16×16 product.
 //!
@@ -50,7 +52,7 @@
 mod avr;
 
 #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
-pub use avr::{mul_i16_i16_i32_avr, mul_i16_u16_i32_avr, mul_u16_u16_u32_avr};
+pub use avr::{mul_i16_i16_i32_avr, mul_i16_u16_i32_avr, mul_i32_i32_i64_avr, mul_u16_u16_u32_avr};
 
 /// Exact signed 16×16→32 product `a * b`.
 ///
@@ -239,15 +241,16 @@ pub(crate) fn sat_i32(x: i64) -> i32 {
 }
 
 /// Exact signed 32×32→64 product `a * b`, without a 64-bit multiply: four 16×16→32
-/// products (the asm kernels on AVR, one `muls` each on the Cortex-M0) and 64-bit adds.
+/// products (one `muls` each on the Cortex-M0) and 64-bit adds; on AVR one asm kernel of
+/// the 16 byte products.
 ///
 /// `a = ah 2^16 + al`, `b = bh 2^16 + bl` (`ah`, `bh` signed, `al`, `bl` unsigned):
 /// `a b = ah bh 2^32 + (ah bl + bh al) 2^16 + al bl`. Ranges: `|ah bh| <= 2^30`,
 /// `|ah bl|, |bh al| < 2^31`, `al bl < 2^32`; the exact product is within
 /// `[-2^62 + 2^31, 2^62]`, so every partial sum fits `i64`. Written as `a as i64 * b as i64`
 /// this is a call of `__aeabi_lmul` on the Cortex-M0 and of `__muldi3` (about 600 cycles)
-/// on AVR. On 64-bit hosts the native multiply (the same exact value); elsewhere
-/// [`mul_i32_i32_i64_portable`] on the 16×16 kernels of this module.
+/// on AVR. On 64-bit hosts the native multiply (the same exact value); on AVR with the
+/// multiplier `mul_i32_i32_i64_avr`; elsewhere [`mul_i32_i32_i64_portable`].
 #[inline(always)]
 pub fn mul_i32_i32_i64(a: i32, b: i32) -> i64 {
     #[cfg(target_pointer_width = "64")]
@@ -271,22 +274,29 @@ pub fn mul_i32_i32_i64_portable(a: i32, b: i32) -> i64 {
     ((hh as i64) << 32) + (mid << 16) + mul_u16_u16_u32_portable(al, bl) as i64
 }
 
-/// [`mul_i32_i32_i64_portable`] on this module's dispatching kernels (the asm on AVR).
+/// [`mul_i32_i32_i64`] where the native multiply is not used: on AVR with the multiplier
+/// the asm kernel `mul_i32_i32_i64_avr` (one block of 16 byte products; measured on the
+/// simulated ATmega328P, the harness's `mul_i32_i32_i64 ×16` went from 7,057 cycles with
+/// the four 16×16 kernels and their 64-bit sums to 6,207); elsewhere
+/// [`mul_i32_i32_i64_portable`].
 ///
-/// On AVR it is a function of its own: inlined into the I16F16 step (the products'
-/// 64-bit sum then rounded and shifted), the simulated chip gave other bits than the host,
-/// while the kernels and this composition called on their own give the host's bits (the
-/// cost harness checksums each of them, `prims-*` images). A call costs a few dozen
-/// cycles; the 64-bit multiply it replaces about 600.
+/// On AVR it is a function of its own: inlined into the I16F16 step (the product then
+/// rounded and shifted in 64 bits), the simulated chip gave other bits than the host, with
+/// this kernel as with the four-kernel form before it, while called on its own it gives
+/// the host's bits (the cost harness checksums it and the steps, `prims-*` and `est-*`
+/// images). Inlined, the I16F16 images also grew beyond the ATmega328P's flash.
 #[cfg_attr(not(target_arch = "avr"), inline(always))]
 #[cfg_attr(target_pointer_width = "64", allow(dead_code))]
 #[cfg_attr(target_arch = "avr", inline(never))]
 fn mul_i32_i32_i64_parts(a: i32, b: i32) -> i64 {
-    let (ah, al) = ((a >> 16) as i16, a as u16);
-    let (bh, bl) = ((b >> 16) as i16, b as u16);
-    let hh = mul_i16_i16_i32(ah, bh); // |hh| <= 2^30
-    let mid = mul_i16_u16_i32(ah, bl) as i64 + mul_i16_u16_i32(bh, al) as i64; // |mid| < 2^32
-    ((hh as i64) << 32) + (mid << 16) + mul_u16_u16_u32(al, bl) as i64
+    #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
+    {
+        avr::mul_i32_i32_i64_avr(a, b)
+    }
+    #[cfg(not(all(target_arch = "avr", target_feature = "mul", target_feature = "movw")))]
+    {
+        mul_i32_i32_i64_portable(a, b)
+    }
 }
 
 #[cfg(test)]

@@ -202,15 +202,32 @@ mod kern {
     use inclino::qmath::mul;
     use inclino::Scalar;
     const PAIRS: u32 = 16;
+    /// The extremes of each operand width (as 32 bits, and in their low and high halves):
+    /// the first two pairs of a row take two of them, chosen by the row's bits.
+    const EDGES: [u32; 8] = [
+        0x8000_0000,
+        0x7FFF_FFFF,
+        0xFFFF_FFFF,
+        0,
+        1,
+        0x0000_8000,
+        0xFFFF_8000,
+        0x8000_7FFF,
+    ];
     #[inline(always)]
     fn operands<T: Scalar>(r: [T; 5], k: u32) -> (u32, u32) {
         let a = (r[0].to_raw() as u32) ^ (r[2].to_raw() as u32).rotate_left(16);
         let b = (r[1].to_raw() as u32) ^ (r[3].to_raw() as u32).rotate_left(16);
         let s = k.wrapping_mul(0x9E37_79B9);
-        (
+        let (a, b) = (
             a.wrapping_mul(1_664_525).wrapping_add(s),
             b.wrapping_mul(22_695_477).wrapping_add(s ^ 0x5bd1_e995),
-        )
+        );
+        if k < 2 {
+            (EDGES[(a >> 29) as usize], EDGES[(b >> 29) as usize])
+        } else {
+            (a, b)
+        }
     }
     /// Folds `product(a, b)` over the row's operand pairs into the two outputs' bits.
     #[inline(always)]
