@@ -189,6 +189,17 @@ pub(crate) fn copy3<A: Copy>(v: &[A; 3]) -> [A; 3] {
     [v[0], v[1], v[2]]
 }
 
+/// [`copy3`] on AVR, a plain copy elsewhere: for the sites where the component-wise copy
+/// saves the AVR a `memcpy` call but measured slower on the Cortex-M0.
+#[inline(always)]
+pub(crate) fn copy3_avr<A: Copy>(v: &[A; 3]) -> [A; 3] {
+    if cfg!(target_arch = "avr") {
+        copy3(v)
+    } else {
+        *v
+    }
+}
+
 /// High word of the 64-bit product of two `u32`, exact.
 ///
 /// 64-bit hosts use the native widening multiply; elsewhere (Cortex-M0 has no 32x32->64

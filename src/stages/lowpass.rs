@@ -4,6 +4,7 @@
 use super::AccelFilter;
 use crate::error::ConfigError;
 use crate::estimator::{turn, within, StepCoefs, Turn};
+use crate::qmath::copy3_avr;
 use crate::scalar::{map3, Coef, Scalar, Value};
 
 /// Low-passes the accelerometer with a time constant, in a frame turned with the gyro, and
@@ -57,7 +58,10 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         w: Option<&Turn<T>>,
         k: &StepCoefs<T>,
     ) -> Option<[T; 3]> {
-        let mut lpf = self.state;
+        // The state copied component-wise on AVR (a 24-byte `memcpy` call otherwise in
+        // the 32-bit formats: the I16F16 `Config::rotation()` step measured 981 cycles
+        // more with the two calls).
+        let mut lpf = copy3_avr(&self.state);
         if let Some(w) = w {
             lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
         }
@@ -86,7 +90,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         } else {
             None
         };
-        self.state = lpf;
+        self.state = copy3_avr(&lpf);
         vote
     }
 }
