@@ -285,10 +285,15 @@ pub fn mul_i32_i32_i64_portable(a: i32, b: i32) -> i64 {
 /// this kernel as with the four-kernel form before it, while called on its own it gives
 /// the host's bits (the cost harness checksums it and the steps, `prims-*` and `est-*`
 /// images). Inlined, the I16F16 images also grew beyond the ATmega328P's flash.
+///
+/// `extern "C"`: on AVR the C calling convention returns the `i64` in r18–r25, where the
+/// Rust one returns it through memory (the callee's eight stores, the caller's eight loads):
+/// measured on the simulated ATmega328P, the I16F16 `Config::rotation()` step 37,550 →
+/// 34,701 cycles. Elsewhere it is inlined and the convention is moot.
 #[cfg_attr(not(target_arch = "avr"), inline(always))]
 #[cfg_attr(target_pointer_width = "64", allow(dead_code))]
 #[cfg_attr(target_arch = "avr", inline(never))]
-fn mul_i32_i32_i64_parts(a: i32, b: i32) -> i64 {
+extern "C" fn mul_i32_i32_i64_parts(a: i32, b: i32) -> i64 {
     #[cfg(all(target_arch = "avr", target_feature = "mul", target_feature = "movw"))]
     {
         avr::mul_i32_i32_i64_avr(a, b)

@@ -232,9 +232,12 @@ macro_rules! fixed_scalar {
                 // On AVR one function takes the narrow parts (a 16-bit format's mantissa
                 // and shift in three bytes, not the eight of a `Coef`): arguments that do
                 // not fit r18–r25 go to r8–r17, which a callee must save and restore.
+                // `extern "C"` as `qmath::mul::mul_i32_i32_i64_parts`: the 32-bit formats'
+                // `i64` comes back in registers, not through memory (I16F16
+                // `Config::rotation()` 34,701 → 34,223 ATmega cycles).
                 #[cfg_attr(target_arch = "avr", inline(never))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
-                fn raw(a: $wide, x: $bits, mant: $bits, s: Count) -> $wide {
+                extern "C" fn raw(a: $wide, x: $bits, mant: $bits, s: Count) -> $wide {
                     let p = $mul(x, mant); // exact: |mant| < 2^(BITS−1)
                     let g = <$bits>::BITS as Count;
                     let term = if s >= g {
