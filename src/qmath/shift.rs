@@ -80,16 +80,46 @@ fn below_8(v: i32, k: u8) -> i32 {
 /// first, then a funnel shift of the two halves.
 #[inline(always)]
 pub(crate) fn shr_i64(v: i64, k: u32) -> i64 {
-    // AVR: the plain shift. The funnel form, measured on the simulated ATmega328P, cost the
-    // I16F16 `Config::rotation()` step 13 % more cycles (its 32-bit shifts by a run-time
-    // count are loops there too).
+    // AVR: the whole bytes and the last bits as constant shifts, out of line. Measured on
+    // the simulated ATmega328P, the I16F16 `Config::rotation()` step: 34,223 cycles with the
+    // plain shift (a loop of one bit a round), 31,284 with this; the funnel form cost 13 %
+    // more than the plain shift (its 32-bit shifts by a run-time count are loops there too).
     #[cfg(target_arch = "avr")]
     {
-        v >> (k & 63)
+        shr_i64_by_bytes(v, k as u8)
     }
     #[cfg(not(target_arch = "avr"))]
     {
         shr_i64_funnel(v, k)
+    }
+}
+
+/// [`shr_i64`]'s AVR form (compiled everywhere, so that the host tests it): `k` < 64 as
+/// a byte; the whole bytes as one of eight constant shifts (register choices), then the
+/// last 0–7 bits as one of eight. `extern "C"`, as `mul_i32_i32_i64_parts`: the `i64` in
+/// registers both ways on AVR (the Rust convention passes it through memory).
+#[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
+#[cfg_attr(target_arch = "avr", inline(never))]
+extern "C" fn shr_i64_by_bytes(v: i64, k: u8) -> i64 {
+    let v = match (k >> 3) & 7 {
+        0 => v,
+        1 => v >> 8,
+        2 => v >> 16,
+        3 => v >> 24,
+        4 => v >> 32,
+        5 => v >> 40,
+        6 => v >> 48,
+        _ => v >> 56,
+    };
+    match k & 7 {
+        0 => v,
+        1 => v >> 1,
+        2 => v >> 2,
+        3 => v >> 3,
+        4 => v >> 4,
+        5 => v >> 5,
+        6 => v >> 6,
+        _ => v >> 7,
     }
 }
 
@@ -244,6 +274,7 @@ mod tests {
             for k in 0..64 {
                 assert_eq!(shr_i64(v, k), v >> k, "{v} {k}");
                 assert_eq!(shr_i64_funnel(v, k), v >> k);
+                assert_eq!(shr_i64_by_bytes(v, k as u8), v >> k, "{v} {k}");
                 assert_eq!(shr_i64(v >> 20, k), (v >> 20) >> k);
             }
             for k in 0..32 {
@@ -256,6 +287,7 @@ mod tests {
         for &v in &[i64::MIN, i64::MAX, -1, 0, 1] {
             for k in 0..64 {
                 assert_eq!(shr_i64(v, k), v >> k);
+                assert_eq!(shr_i64_by_bytes(v, k as u8), v >> k);
             }
         }
     }
