@@ -713,16 +713,19 @@ fn avr_note(s: &mut String, o: &Outcome) {
         libc / q,
         thousands(soft)
     );
-    if let (Some(fm), Some(qm)) = (
+    if let (Some(fm), Some(qm), Some(fixed_mul)) = (
         on_avr("f32+avr-libc", "prim: mul (soft float)"),
+        on_avr("I16F16", "prim: Scalar::mul_s"),
         on_avr("I16F16", "prim: mul (fixed *)"),
     ) {
         let _ = write!(
             s,
-            " One multiply shows why: {} cycles for avr-libc's f32 multiply, {} for I16F16's \
-             (a 32×32-bit product on an 8-bit core).",
+            " One multiply: {} cycles for avr-libc's f32 multiply, {} for the library's I16F16 \
+             multiply (`Scalar::mul_s`, a 32×32-bit product on an 8-bit core, rounded; the \
+             `fixed` crate's `*` takes {}).",
             thousands(fm),
-            thousands(qm)
+            thousands(qm),
+            thousands(fixed_mul)
         );
     }
     let _ = writeln!(s, "\n");
