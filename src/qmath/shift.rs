@@ -66,10 +66,10 @@ fn shr_i32_below_8(v: i32, k: u8) -> i32 {
     below_8(v, k)
 }
 
-/// `v >> (k & 7)`: one constant shift per count (straight-line code, where on AVR a
-/// run-time count is a loop of about 11 cycles a round).
+/// `v >> (k & 7)` for an `i32` or `i64`: one constant shift per count (straight-line code,
+/// where on AVR a run-time count is a loop of about 11 cycles a round for an `i32`).
 #[inline(always)]
-fn below_8(v: i32, k: u8) -> i32 {
+fn below_8<V: Copy + core::ops::Shr<u32, Output = V>>(v: V, k: u8) -> V {
     match k & 7 {
         0 => v,
         1 => v >> 1,
@@ -117,16 +117,7 @@ extern "C" fn shr_i64_by_bytes(v: i64, k: u8) -> i64 {
         6 => v >> 48,
         _ => v >> 56,
     };
-    match k & 7 {
-        0 => v,
-        1 => v >> 1,
-        2 => v >> 2,
-        3 => v >> 3,
-        4 => v >> 4,
-        5 => v >> 5,
-        6 => v >> 6,
-        _ => v >> 7,
-    }
+    below_8(v, k)
 }
 
 #[inline(always)]
