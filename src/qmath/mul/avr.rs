@@ -14,8 +14,8 @@
 //!   and must be given back unchanged: it is saved in a scratch register first and restored
 //!   last.
 //! - `muls` takes `r16`–`r31` and `mulsu` only `r16`–`r23`, a set no register class
-//!   describes, so the signed kernels pin their inputs: the first operand in `r23:r22`, the
-//!   second in `r21:r20` (call-clobbered registers, as in AVR201).
+//!   describes, so the signed 16×16 kernels pin their inputs: the first operand in
+//!   `r23:r22`, the second in `r21:r20` (call-clobbered registers, as in AVR201).
 //! - Every output is written while inputs are still to be read, so outputs are early
 //!   clobbers (`out`, not `lateout`) and cannot share a register with an input.
 //! - The status register is changed (`options` without `preserves_flags`); no memory and
@@ -186,10 +186,12 @@ pub fn mul_i16_u16_i32_avr(a: i16, b: u16) -> i32 {
 /// `k` (the products with `i + j = k`) is added into the three output bytes `p_k`,
 /// `p_k+1`, `p_k+2` (`add`, `adc`, `adc` with zero; `p_k+2` is still zero before it): their
 /// value stays below 5·2^16 (what the lower columns left in the two low bytes, below 2^16,
-/// plus at most four products below 2^16 each), so no carry leaves the third byte. Then the signs: with `u(a) = a + 2^32 [a < 0]`,
-/// `a b = u(a) u(b) − 2^32 ([a < 0] u(b) + [b < 0] u(a))` modulo 2^64, and the exact
-/// product fits `i64`: `b` is subtracted from the high word when `a` is negative, `a` when
-/// `b` is.
+/// plus at most four products below 2^16 each), so no carry leaves the third byte. The
+/// output bytes `p_0` … `p_7` are the register pairs `w0` … `w3`, low byte first. Then the
+/// signs: with `u(a) = a + 2^32 [a < 0]`, `a b = u(a) u(b) − 2^32 ([a < 0] u(b) + [b < 0]
+/// u(a))` modulo 2^64, and the exact product fits `i64`: `b` is subtracted from the high
+/// word when `a` is negative, `a` when `b` is. Only `mul` (any register), so no operand is
+/// pinned.
 #[inline(always)]
 pub fn mul_i32_i32_i64_avr(a: i32, b: i32) -> i64 {
     let [a0, a1, a2, a3] = a.to_le_bytes();
