@@ -190,7 +190,8 @@ pub(crate) fn copy3<A: Copy>(v: &[A; 3]) -> [A; 3] {
 }
 
 /// [`copy3`] on AVR, a plain copy elsewhere: for the sites where the component-wise copy
-/// saves the AVR a `memcpy` call but measured slower on the Cortex-M0.
+/// saves the AVR a `memcpy` call but measured slower on the Cortex-M0 (the accelerometer
+/// low-pass state: I16F16 `Config::rotation()` 6,467 → 6,513 M0 cycles with `copy3`).
 #[inline(always)]
 pub(crate) fn copy3_avr<A: Copy>(v: &[A; 3]) -> [A; 3] {
     if cfg!(target_arch = "avr") {

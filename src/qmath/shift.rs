@@ -82,8 +82,9 @@ fn below_8<V: Copy + core::ops::Shr<u32, Output = V>>(v: V, k: u8) -> V {
     }
 }
 
-/// `v >> k` (floor), `k` in `0..=63`, without a 64-bit shift routine: whole 32-bit words
-/// first, then a funnel shift of the two halves.
+/// `v >> k` (floor), `k` in `0..=63`, without a 64-bit shift routine: on AVR
+/// [`shr_i64_by_bytes`]; elsewhere whole 32-bit words first, then a funnel shift of the two
+/// halves.
 #[inline(always)]
 pub(crate) fn shr_i64(v: i64, k: u32) -> i64 {
     // AVR: the whole bytes and the last bits as constant shifts, out of line. Measured on
