@@ -96,46 +96,116 @@ fn vectoring_u32<const UNROLLED: bool>(mut x: u32, y: u32, k: u32, n: u32) -> u3
         .wrapping_add((half ^ s).wrapping_sub(s))
 }
 
-/// Vectoring CORDIC in `u16` state: `x` in [2^14, 2^15], `0 <= y <= x`; x stays below
-/// 1.6468 * 2^15 = 53 962 < 2^16. Same two phases as `vectoring_u32` (phase 2 without the x
-/// growth and table, still in magnitude/sign form). Angle in Q32 modulo 2^32. `k <= 6`,
-/// `n <= 15`.
+/// A register for the 16-bit CORDIC state: `u16`, or `u32` holding the same values (below
+/// 2^16: every operation of `vectoring_u16` is then exact in either, so both give the same
+/// bits; on a 32-bit core the `u32` register needs no zero-extension after each step).
+trait Narrow:
+    Copy + PartialOrd + core::ops::Add<Output = Self> + core::ops::Shr<u32, Output = Self>
+{
+    const ZERO: Self;
+    const ONE: Self;
+    /// All ones when `a < b`, else zero (`a`, `b` below 2^16).
+    fn less_mask(a: Self, b: Self) -> Self;
+    /// `(self ^ mask) − mask` with `mask` zero or all ones: `self` or its negation, wrapped.
+    fn negate_if(self, mask: Self) -> Self;
+    fn wrapping_sub(self, b: Self) -> Self;
+    fn xor(self, b: Self) -> Self;
+    /// A mask (zero or all ones) widened to 32 bits.
+    fn mask32(self) -> u32;
+}
+
+impl Narrow for u16 {
+    const ZERO: Self = 0;
+    const ONE: Self = 1;
+    #[inline(always)]
+    fn less_mask(a: Self, b: Self) -> Self {
+        0u16.wrapping_sub((a < b) as u16)
+    }
+    #[inline(always)]
+    fn negate_if(self, mask: Self) -> Self {
+        (self ^ mask).wrapping_sub(mask)
+    }
+    #[inline(always)]
+    fn wrapping_sub(self, b: Self) -> Self {
+        u16::wrapping_sub(self, b)
+    }
+    #[inline(always)]
+    fn xor(self, b: Self) -> Self {
+        self ^ b
+    }
+    #[inline(always)]
+    fn mask32(self) -> u32 {
+        self as i16 as i32 as u32
+    }
+}
+
+impl Narrow for u32 {
+    const ZERO: Self = 0;
+    const ONE: Self = 1;
+    #[inline(always)]
+    fn less_mask(a: Self, b: Self) -> Self {
+        // a, b < 2^16: a − b is negative exactly when a < b, its sign bit the mask.
+        ((a.wrapping_sub(b) as i32) >> 31) as u32
+    }
+    #[inline(always)]
+    fn negate_if(self, mask: Self) -> Self {
+        (self ^ mask).wrapping_sub(mask)
+    }
+    #[inline(always)]
+    fn wrapping_sub(self, b: Self) -> Self {
+        u32::wrapping_sub(self, b)
+    }
+    #[inline(always)]
+    fn xor(self, b: Self) -> Self {
+        self ^ b
+    }
+    #[inline(always)]
+    fn mask32(self) -> u32 {
+        self
+    }
+}
+
+/// Vectoring CORDIC in a 16-bit state (held in `W`, see [`Narrow`]): `x` in [2^14, 2^15],
+/// `0 <= y <= x`; x stays below 1.6468 * 2^15 = 53 962 < 2^16. Same two phases as
+/// `vectoring_u32` (phase 2 without the x growth and table, still in magnitude/sign form).
+/// Angle in Q32 modulo 2^32. `k <= 6`, `n <= 15`.
 #[inline(always)]
-fn vectoring_u16<const UNROLLED: bool>(mut x: u16, y: u16, k: u32, n: u32) -> u32 {
+fn vectoring_u16<W: Narrow, const UNROLLED: bool>(mut x: W, y: W, k: u32, n: u32) -> u32 {
     let mut m = y;
-    let mut neg: u16 = 0;
+    let mut neg = W::ZERO;
     let mut z: u32 = 0;
     // Phase 1, written out on AVR (`steps!`).
     steps!(UNROLLED, i in 1..k + 1 => {
         let a = ATAN_Q32[i as usize];
-        let n32 = neg as i16 as i32 as u32;
+        let n32 = neg.mask32();
         z = z.wrapping_add((a ^ n32).wrapping_sub(n32));
         let x_old = x;
         // m <= x < 53 962, so neither `+ 1` nor the sum can reach 2^16.
-        x += ((m >> (2 * i - 2)) + 1) >> 1;
-        let rest = x_old - m;
-        let flip = 0u16.wrapping_sub((m < rest) as u16);
-        let d = m.wrapping_sub(rest);
-        m = (d ^ flip).wrapping_sub(flip);
-        neg ^= flip;
+        x = x + (((m >> (2 * i - 2)) + W::ONE) >> 1);
+        let rest = x_old.wrapping_sub(m);
+        let flip = W::less_mask(m, rest);
+        m = m.wrapping_sub(rest).negate_if(flip);
+        neg = neg.xor(flip);
     }, [1 2 3 4 5 6]);
     let mut i = k + 1;
-    // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4).
-    let mut q: u32 = 0;
+    // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4). The
+    // quotient bits (1 while w_i >= 0) are gathered inverted: q̄ = Σ neg_i-bits.
+    let mut q_inv: u32 = 0;
     while i <= n {
-        q = (q << 1) + (1 - (neg & 1)) as u32; // bit 1 while w_i >= 0
-        let rest = x - m;
-        let flip = 0u16.wrapping_sub((m < rest) as u16);
-        let d = m.wrapping_sub(rest);
-        m = (d ^ flip).wrapping_sub(flip);
-        neg ^= flip;
+        q_inv = (q_inv << 1).wrapping_sub(neg.mask32()); // + 1 while w_i < 0
+        let rest = x.wrapping_sub(m);
+        let flip = W::less_mask(m, rest);
+        m = m.wrapping_sub(rest).negate_if(flip);
+        neg = neg.xor(flip);
         i += 1;
     }
+    // The n − k quotient bits: q = !q̄ within them.
+    let q = q_inv ^ ((1u32 << (n - k)) - 1);
     let steps = (q << (33 - n))
         .wrapping_sub(1u32 << (32 - k))
         .wrapping_add(1u32 << (32 - n));
     let half = 1u32 << (31 - n);
-    let s = neg as i16 as i32 as u32;
+    let s = neg.mask32();
     z.wrapping_add(steps)
         .wrapping_add((half ^ s).wrapping_sub(s))
 }
@@ -217,9 +287,10 @@ fn atan2_i32_imp<const FRAC: u32>(y: i32, x: i32) -> i32 {
 /// - Domain: every `(y, x)`; `(0, 0) -> 0`; result in `[-PI, PI]`, `PI = round(pi * 2^frac)`.
 /// - `frac`: 8..=13, clamped otherwise.
 /// - Method: as `atan2_i32`, `(frac + 7) / 3` full iterations, `frac + 2` in all, with a
-///   `u32` angle and a CORDIC state of `u16` on every target (16- and 32-bit adds and shifts
-///   only; the same bits on every chip); the tests also measure a `u32` state against the
-///   same bound.
+///   `u32` angle and a CORDIC state of 16-bit values on every target (16- and 32-bit adds
+///   and shifts only; the same bits on every chip: held in `u16` registers on AVR and in
+///   `u32` registers on the 32-bit cores, tested equal); the tests also measure a state of
+///   32-bit values (scaled by 2^16, which rounds differently) against the same bound.
 /// - Error: I4F12 ≤ [`bounds::ATAN2_I4F12`] (max LSB / RMS LSB), measured over all `y` for
 ///   a set of `x` (see `tests/qmath_atan2.rs`; the full 2^32 sweep is an ignored test).
 #[inline(always)]
@@ -228,7 +299,7 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
 }
 
 /// The 16-bit CORDIC state `atan2_i16` uses on every target (a test hook: only with the
-/// `internals` feature, no stability promise).
+/// `internals` feature, no stability promise): the same function.
 #[cfg(feature = "internals")]
 #[doc(hidden)]
 #[inline]
@@ -236,8 +307,8 @@ pub fn __atan2_i16_narrow(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_narrow, frac, y, x)
 }
 
-/// A 32-bit CORDIC state, measured beside it but not used (a test hook: only with the
-/// `internals` feature, no stability promise).
+/// A CORDIC state of 32-bit values, measured beside it but not used (a test hook: only with
+/// the `internals` feature, no stability promise).
 #[cfg(feature = "internals")]
 #[doc(hidden)]
 #[inline]
@@ -257,9 +328,9 @@ fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
     atan2_i16_with::<FRAC, true>(y, x)
 }
 
-/// `atan2_i16` with the `u16` CORDIC state on every target. The `u32` state (a few
-/// instructions cheaper on Cortex-M0) rounds differently, and a result must be the same bits
-/// on every chip: the cost harness proves the firmware's output equal to the host's.
+/// `atan2_i16` with the 16-bit CORDIC state on every target. The state of 32-bit values
+/// (scaled by 2^16) rounds differently, and a result must be the same bits on every chip:
+/// the cost harness proves the firmware's output equal to the host's.
 #[inline]
 fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
     atan2_i16_with::<FRAC, false>(y, x)
@@ -291,8 +362,12 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
                 k,
                 frac + 2,
             )
+        } else if cfg!(target_arch = "avr") {
+            vectoring_u16::<u16, UNROLL>(hi << s, lo << s, k, frac + 2)
         } else {
-            vectoring_u16::<UNROLL>(hi << s, lo << s, k, frac + 2)
+            // The same values in 32-bit registers (the same bits, see `Narrow`).
+            let (hi, lo) = ((hi << s) as u32, (lo << s) as u32);
+            vectoring_u16::<u32, UNROLL>(hi, lo, k, frac + 2)
         };
         // Q32 -> Q29 rounded, in u32; a residual below zero (z wrapped near 2^32, at most
         // 2^-(frac+3) rad) reads as 0, the true angle being >= 0.
@@ -348,9 +423,39 @@ mod tests {
             for x in ((1u16 << 14)..=(1u16 << 15)).step_by(97) {
                 for y in (0..=x).step_by(13) {
                     assert_eq!(
-                        vectoring_u16::<true>(x, y, k, n),
-                        vectoring_u16::<false>(x, y, k, n),
+                        vectoring_u16::<u16, true>(x, y, k, n),
+                        vectoring_u16::<u16, false>(x, y, k, n),
                         "{x} {y} {frac}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The 16-bit state held in `u32` registers (the 32-bit cores) gives the `u16` state's
+    /// bits (AVR): every `frac`, every `y` in `0..=x` for a sweep of `x` over
+    /// `[2^14, 2^15]` with its ends, and both phases' extremes.
+    #[test]
+    fn narrow_state_in_u32_is_the_u16_state() {
+        for frac in 8..=13 {
+            let (k, n) = (vectoring_full_iters(frac), frac + 2);
+            let xs = ((1u16 << 14)..=(1u16 << 15)).step_by(61).chain([
+                (1 << 14) + 1,
+                (1 << 15) - 1,
+                1 << 15,
+            ]);
+            for x in xs {
+                for y in 0..=x {
+                    let narrow = vectoring_u16::<u16, false>(x, y, k, n);
+                    assert_eq!(
+                        vectoring_u16::<u32, false>(x as u32, y as u32, k, n),
+                        narrow,
+                        "{x} {y} {frac}"
+                    );
+                    assert_eq!(
+                        vectoring_u16::<u32, true>(x as u32, y as u32, k, n),
+                        narrow,
+                        "{x} {y} {frac} (written out)"
                     );
                 }
             }
