@@ -346,7 +346,17 @@ impl<T: Scalar> Coef<T> {
             }
             // n < 2^32, |mant| < 2^31: the product fits i64.
             Format::Fixed { bits, .. } => {
-                Self::normalized(n as i64 * self.mant as i64, self.shift as i32, bits)
+                let len = 32 - clz_u32(n);
+                if len == 32 {
+                    return Self::normalized(n as i64 * self.mant as i64, self.shift as i32, bits);
+                }
+                // A count below 2^31 shifted up to 31 bits (exact): the product of two
+                // normalized factors is then one 32 × 32 → 64 multiply (the AVR kernel, not
+                // a 64 × 64 library call) of 61 or 62 bits, rounded by `product`'s constant
+                // shifts (no 64-bit leading-zero count). The same bits as the general form.
+                let up = 31 - len;
+                let p = mul_i32_i32_i64(self.mant, (n << up) as i32);
+                Self::product(p, self.shift as i32 + up as i32, bits)
             }
         }
     }
@@ -429,14 +439,36 @@ impl<T: Scalar> Coef<T> {
     /// positive normalized ones (every rate and step) have a product of 61 or 62 bits: one
     /// test gives its length, and the rounding shifts are constants (the same bits, with no
     /// leading-zero count).
+    ///
+    /// The rounding of such a product is done in its two 32-bit halves (no 64-bit shift: a
+    /// library call on AVR), with a rounding carry to `2^31` folded in.
     #[inline]
     fn product(p: i64, shift: i32, bits: u32) -> Self {
-        if p >= 1 << 61 {
-            Self::rounded((p + (1 << 30)) >> 31, shift - 31, bits)
-        } else if p >= 1 << 60 {
-            Self::rounded((p + (1 << 29)) >> 30, shift - 30, bits)
+        if p < 1 << 60 {
+            return Self::normalized(p, shift, bits);
+        }
+        // p in [2^60, 2^62): round(p / 2^drop), p + 2^(drop−1) in halves, then its bits
+        // drop..drop+31 (below 2^31 + 1).
+        let (hi, lo) = ((p >> 32) as u32, p as u32);
+        let (m, drop) = if hi >= 1 << 29 {
+            let (lo, carry) = lo.overflowing_add(1 << 30);
+            (((hi + carry as u32) << 1) | (lo >> 31), 31)
         } else {
-            Self::normalized(p, shift, bits)
+            let (lo, carry) = lo.overflowing_add(1 << 29);
+            (((hi + carry as u32) << 2) | (lo >> 30), 30)
+        };
+        let (m, shift) = if m == 1 << 31 {
+            (1 << 30, shift - drop - 1)
+        } else {
+            (m, shift - drop)
+        };
+        // As `rounded`: too large saturates, below the smallest coefficient is zero.
+        if shift < 0 {
+            Self::raw(i32::MAX, 0)
+        } else if shift > 126 {
+            Self::ZERO
+        } else {
+            Self::raw(m as i32, shift as u32)
         }
     }
 
@@ -544,17 +576,12 @@ impl<T: Scalar> Coef<T> {
     #[cfg_attr(target_arch = "avr", inline(never))]
     #[cfg_attr(not(target_arch = "avr"), inline)]
     fn step_fraction_short(self, dt: Self) -> Self {
-        if let Format::Fixed { bits: ..=16, .. } = T::FORMAT {
-            if self.mant >= 1 << 14 && dt.mant >= 1 << 14 {
-                return Self::step_fraction_i16(
-                    self.mant as i16,
-                    self.shift,
-                    dt.mant as i16,
-                    dt.shift,
-                );
+        match T::FORMAT {
+            Format::Fixed { bits: ..=16, .. } if self.mant >= 1 << 14 && dt.mant >= 1 << 14 => {
+                Self::step_fraction_i16(self.mant as i16, self.shift, dt.mant as i16, dt.shift)
             }
+            _ => self.step_fraction_general(dt),
         }
-        self.step_fraction_general(dt)
     }
 
     /// [`Coef::step_fraction`] for every format and coefficient: `times` then
@@ -1041,6 +1068,30 @@ mod tests {
                 }
             }
         }
+        // 32-bit format: `product`'s rounding of normalized mantissas (in halves), its
+        // carry and its range, against the general normalization of the exact product.
+        let mut m1s = [1 << 30, 1_518_500_249, 1_518_500_250, i32::MAX, 0, 0, 0];
+        for i in 0..20_000 {
+            let m0 = (1 << 30) | (lcg(&mut seed) as i32 & 0x3FFF_FFFF);
+            let m0 = match i % 7 {
+                5 => 1 << 30,
+                6 => i32::MAX,
+                _ => m0,
+            };
+            // Products just below 2^61 (a rounding carry) and just above, and a random one.
+            m1s[4] = (((1u64 << 61) - 1) / m0 as u64) as i32;
+            m1s[5] = (((1u64 << 61) + (1 << 30) - 1) / m0 as u64) as i32;
+            m1s[6] = (1 << 30) | (lcg(&mut seed) as i32 & 0x3FFF_FFFF);
+            for m1 in m1s.into_iter().filter(|m| *m >= 1 << 30) {
+                for &s0 in &shifts {
+                    let s1 = shifts[(lcg(&mut seed) % shifts.len() as u64) as usize];
+                    let (a, b) = (Coef::<I16F16>::raw(m0, s0), Coef::raw(m1, s1));
+                    let exact = m0 as i64 * m1 as i64;
+                    let want = Coef::<I16F16>::normalized(exact, (s0 + s1) as i32, 32);
+                    assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
+                }
+            }
+        }
     }
 
     #[test]
@@ -1140,6 +1191,31 @@ mod tests {
             // Both forms (the host's `mul_count` is the general one).
             assert_eq!(c.mul_count_as(n, false), want, "{n} {c:?}");
             assert_eq!(c.mul_count_as(n, true), want, "{n} {c:?}");
+        }
+        // Tick counts in a 32-bit format: the exact product, normalized (every count
+        // length, the extremes, mantissas of both signs, normalized or not).
+        let counts = [0, 1, 2, (1 << 31) - 1, 1 << 31, u32::MAX];
+        let randoms = (0..100_000).map(|_| lcg(&mut seed));
+        for (i, r) in counts.iter().map(|&n| n as u64).chain(randoms).enumerate() {
+            let n = if i < counts.len() {
+                r as u32
+            } else {
+                (r as u32) >> ((r >> 40) % 32)
+            };
+            let mant = match (r >> 33) % 4 {
+                0 => (1 << 30) | ((r >> 2) as i32 & 0x3FFF_FFFF), // normalized
+                1 => -((1 << 30) | ((r >> 2) as i32 & 0x3FFF_FFFF)),
+                2 => ((r >> 2) as i32 & 0x7FFF_FFFF).max(1),
+                _ => [i32::MAX, -i32::MAX, 1, -1][(r >> 50) as usize % 4],
+            };
+            let shift = if r & 2 == 0 {
+                20 + (r >> 45) % 30
+            } else {
+                (r >> 45) % 127
+            } as u32;
+            let c = Coef::<I16F16>::raw(mant, shift);
+            let want = Coef::<I16F16>::normalized(n as i64 * mant as i64, shift as i32, 32);
+            assert_eq!(c.mul_count(n), want, "{n} {c:?}");
         }
         for shift in [0, 1, 15, 16, 17, 31, 32, 33, 40, 62] {
             for m in [1, 2, 3, 1 << 14, (1 << 15) - 1, 1 << 30, i32::MAX] {
