@@ -35,8 +35,8 @@ use inclino::qmath::{atan2_i16, atan2_i32};
 
 type Atan2I16 = fn(i16, i16, u32) -> i16;
 
-/// The two CORDIC states of `atan2_i16` (the `u16` one it uses, and a `u32` one measured
-/// beside it): both are tested.
+/// The two CORDIC states of `atan2_i16` (the 16-bit one it uses, here in `u16` registers as
+/// on AVR, and one of 32-bit values measured beside it): both are tested.
 #[cfg(feature = "internals")]
 const VARIANTS_I16: [(&str, Atan2I16); 2] = [
     ("u16 state", __atan2_i16_narrow),
@@ -45,13 +45,13 @@ const VARIANTS_I16: [(&str, Atan2I16); 2] = [
 
 /// Without the test hooks: the public function (the `u16` state).
 #[cfg(not(feature = "internals"))]
-const VARIANTS_I16: [(&str, Atan2I16); 1] = [("public, u16 state", atan2_i16)];
+const VARIANTS_I16: [(&str, Atan2I16); 1] = [("public, 16-bit state", atan2_i16)];
 
-/// Makes the skip visible: without the `internals` feature the `u32`-state sweeps and the
-/// check that `atan2_i16` is the `u16` state do not run.
+/// Makes the skip visible: without the `internals` feature the 32-bit-state sweeps and the
+/// check that `atan2_i16` gives the bits of its state in `u16` registers do not run.
 #[cfg(not(feature = "internals"))]
 #[test]
-#[ignore = "needs --features internals (u32-state sweeps, public-is-u16-state check)"]
+#[ignore = "needs --features internals (32-bit-state sweeps, public-gives-u16-registers check)"]
 fn atan2_i16_hooks_need_the_internals_feature() {}
 
 fn pi_bits(frac: u32) -> i64 {
@@ -214,8 +214,9 @@ fn atan2_i6f10_all_y() {
 
 #[cfg(feature = "internals")]
 #[test]
-fn atan2_i16_public_is_the_u16_state_on_every_target() {
-    // One path everywhere, so firmware and host give the same bits.
+fn atan2_i16_public_gives_the_u16_registers_bits() {
+    // The host's public function (its state in `u32` registers) against the state in `u16`
+    // registers (AVR's form): the same bits, so firmware and host agree.
     let mut g = Lcg(5);
     for _ in 0..100_000 {
         let (y, x) = (g.next_u32() as i16, g.next_u32() as i16);

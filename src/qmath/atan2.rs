@@ -100,18 +100,24 @@ fn vectoring_u32<const UNROLLED: bool>(mut x: u32, y: u32, k: u32, n: u32) -> u3
 /// 2^16: every operation of `vectoring_u16` is then exact in either, so both give the same
 /// bits; on a 32-bit core the `u32` register needs no zero-extension after each step).
 trait Narrow:
-    Copy + PartialOrd + core::ops::Add<Output = Self> + core::ops::Shr<u32, Output = Self>
+    Copy
+    + PartialOrd
+    + core::ops::Add<Output = Self>
+    + core::ops::BitXor<Output = Self>
+    + core::ops::Shr<u32, Output = Self>
 {
     const ZERO: Self;
     const ONE: Self;
     /// All ones when `a < b`, else zero (`a`, `b` below 2^16).
     fn less_mask(a: Self, b: Self) -> Self;
-    /// `(self ^ mask) − mask` with `mask` zero or all ones: `self` or its negation, wrapped.
-    fn negate_if(self, mask: Self) -> Self;
     fn wrapping_sub(self, b: Self) -> Self;
-    fn xor(self, b: Self) -> Self;
     /// A mask (zero or all ones) widened to 32 bits.
     fn mask32(self) -> u32;
+    /// `(self ^ mask) − mask` with `mask` zero or all ones: `self` or its negation, wrapped.
+    #[inline(always)]
+    fn negate_if(self, mask: Self) -> Self {
+        (self ^ mask).wrapping_sub(mask)
+    }
 }
 
 impl Narrow for u16 {
@@ -122,16 +128,8 @@ impl Narrow for u16 {
         0u16.wrapping_sub((a < b) as u16)
     }
     #[inline(always)]
-    fn negate_if(self, mask: Self) -> Self {
-        (self ^ mask).wrapping_sub(mask)
-    }
-    #[inline(always)]
     fn wrapping_sub(self, b: Self) -> Self {
         u16::wrapping_sub(self, b)
-    }
-    #[inline(always)]
-    fn xor(self, b: Self) -> Self {
-        self ^ b
     }
     #[inline(always)]
     fn mask32(self) -> u32 {
@@ -148,16 +146,8 @@ impl Narrow for u32 {
         ((a.wrapping_sub(b) as i32) >> 31) as u32
     }
     #[inline(always)]
-    fn negate_if(self, mask: Self) -> Self {
-        (self ^ mask).wrapping_sub(mask)
-    }
-    #[inline(always)]
     fn wrapping_sub(self, b: Self) -> Self {
         u32::wrapping_sub(self, b)
-    }
-    #[inline(always)]
-    fn xor(self, b: Self) -> Self {
-        self ^ b
     }
     #[inline(always)]
     fn mask32(self) -> u32 {
@@ -185,7 +175,7 @@ fn vectoring_u16<W: Narrow, const UNROLLED: bool>(mut x: W, y: W, k: u32, n: u32
         let rest = x_old.wrapping_sub(m);
         let flip = W::less_mask(m, rest);
         m = m.wrapping_sub(rest).negate_if(flip);
-        neg = neg.xor(flip);
+        neg = neg ^ flip;
     }, [1 2 3 4 5 6]);
     let mut i = k + 1;
     // Phase 2 keeps the magnitude/sign form (16 bits have no room to spare for w/4). The
@@ -196,7 +186,7 @@ fn vectoring_u16<W: Narrow, const UNROLLED: bool>(mut x: W, y: W, k: u32, n: u32
         let rest = x.wrapping_sub(m);
         let flip = W::less_mask(m, rest);
         m = m.wrapping_sub(rest).negate_if(flip);
-        neg = neg.xor(flip);
+        neg = neg ^ flip;
         i += 1;
     }
     // The n − k quotient bits: q = !q̄ within them.
@@ -298,8 +288,9 @@ pub fn atan2_i16(y: i16, x: i16, frac: u32) -> i16 {
     dispatch_i16!(atan2_i16_imp, frac, y, x)
 }
 
-/// The 16-bit CORDIC state `atan2_i16` uses on every target (a test hook: only with the
-/// `internals` feature, no stability promise): the same function.
+/// `atan2_i16` with its 16-bit CORDIC state in `u16` registers, as on AVR, on any target
+/// (a test hook: only with the `internals` feature, no stability promise): the host checks
+/// that the public function, in `u32` registers there, gives its bits.
 #[cfg(feature = "internals")]
 #[doc(hidden)]
 #[inline]
@@ -319,13 +310,13 @@ pub fn __atan2_i16_wide(y: i16, x: i16, frac: u32) -> i16 {
 #[cfg(feature = "internals")]
 #[inline]
 fn atan2_i16_narrow<const FRAC: u32>(y: i16, x: i16) -> i16 {
-    atan2_i16_with::<FRAC, false>(y, x)
+    atan2_i16_with::<FRAC, STATE_U16>(y, x)
 }
 
 #[cfg(feature = "internals")]
 #[inline]
 fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
-    atan2_i16_with::<FRAC, true>(y, x)
+    atan2_i16_with::<FRAC, STATE_WIDE>(y, x)
 }
 
 /// `atan2_i16` with the 16-bit CORDIC state on every target. The state of 32-bit values
@@ -333,11 +324,19 @@ fn atan2_i16_wide<const FRAC: u32>(y: i16, x: i16) -> i16 {
 /// the cost harness proves the firmware's output equal to the host's.
 #[inline]
 fn atan2_i16_imp<const FRAC: u32>(y: i16, x: i16) -> i16 {
-    atan2_i16_with::<FRAC, false>(y, x)
+    atan2_i16_with::<FRAC, STATE_NATIVE>(y, x)
 }
 
+/// The CORDIC states of [`atan2_i16_with`]: 16-bit values in the target's registers (`u16`
+/// on AVR, `u32` elsewhere: the same bits), the same in `u16` registers on any target, and
+/// 32-bit values (scaled by 2^16, other bits).
+const STATE_NATIVE: u8 = 0;
+#[cfg(feature = "internals")]
+const STATE_U16: u8 = 1;
+const STATE_WIDE: u8 = 2;
+
 #[inline]
-fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
+fn atan2_i16_with<const FRAC: u32, const STATE: u8>(y: i16, x: i16) -> i16 {
     let frac = FRAC;
     let ax = x.unsigned_abs();
     let ay = y.unsigned_abs();
@@ -354,7 +353,7 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
     } else {
         let s = crate::qmath::shift::clz_u16(hi).saturating_sub(1);
         let k = vectoring_full_iters(frac);
-        let z = if WIDE {
+        let z = if STATE == STATE_WIDE {
             // hi << s in [2^14, 2^15], so << 16 gives the [2^30, 2^31] of `vectoring_u32`.
             vectoring_u32::<UNROLL>(
                 ((hi << s) as u32) << 16,
@@ -362,7 +361,7 @@ fn atan2_i16_with<const FRAC: u32, const WIDE: bool>(y: i16, x: i16) -> i16 {
                 k,
                 frac + 2,
             )
-        } else if cfg!(target_arch = "avr") {
+        } else if cfg!(target_arch = "avr") || STATE != STATE_NATIVE {
             vectoring_u16::<u16, UNROLL>(hi << s, lo << s, k, frac + 2)
         } else {
             // The same values in 32-bit registers (the same bits, see `Narrow`).

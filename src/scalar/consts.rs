@@ -576,12 +576,17 @@ impl<T: Scalar> Coef<T> {
     #[cfg_attr(target_arch = "avr", inline(never))]
     #[cfg_attr(not(target_arch = "avr"), inline)]
     fn step_fraction_short(self, dt: Self) -> Self {
-        match T::FORMAT {
-            Format::Fixed { bits: ..=16, .. } if self.mant >= 1 << 14 && dt.mant >= 1 << 14 => {
-                Self::step_fraction_i16(self.mant as i16, self.shift, dt.mant as i16, dt.shift)
+        if let Format::Fixed { bits: ..=16, .. } = T::FORMAT {
+            if self.mant >= 1 << 14 && dt.mant >= 1 << 14 {
+                return Self::step_fraction_i16(
+                    self.mant as i16,
+                    self.shift,
+                    dt.mant as i16,
+                    dt.shift,
+                );
             }
-            _ => self.step_fraction_general(dt),
         }
+        self.step_fraction_general(dt)
     }
 
     /// [`Coef::step_fraction`] for every format and coefficient: `times` then
