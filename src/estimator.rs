@@ -29,7 +29,7 @@
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
 
 use crate::error::ConfigError;
-use crate::qmath::copy3;
+use crate::qmath::{copy3, copy3_avr};
 use crate::scalar::{map3, Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
@@ -448,7 +448,7 @@ where
                 Some(unit)
             }
             _ => self.lowpass.vote(
-                self.rest,
+                copy3_avr(&self.rest),
                 accel,
                 acc.map(|(u, _)| u),
                 usable,

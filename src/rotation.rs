@@ -19,6 +19,7 @@
 //! sub-steps); every other type on the [`Scalar`] operations.
 
 use crate::estimator::{turn, Mode, StepCoefs, Turn, UnitAcc};
+use crate::qmath::copy3_avr;
 use crate::scalar::{map3, Scalar};
 
 /// The rotation mode: `Rest(n) = normalize(Rgyro + wa·(Racc − Rest(n−1)))` with
@@ -91,7 +92,7 @@ impl<T: Scalar> Rotation<T> {
             if let Some(a) = vote {
                 acc = UnitAcc::correct(acc, a, r, k.w_acc);
             }
-            *rest = self.unit.settle(acc, r);
+            *rest = copy3_avr(&self.unit.settle(acc, r));
             return;
         };
         // `rest` is the accumulator rounded. The whole turn, Rgyro, then the
@@ -99,10 +100,11 @@ impl<T: Scalar> Rotation<T> {
         // article's weighted average; without a vote the estimate turns by the full
         // measured angle.
         let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.dt);
+        // (The copies component-wise on AVR: each a `memcpy` call there otherwise.)
         if let Some(a) = vote {
-            acc = UnitAcc::correct(acc, a, map3(acc, T::from_acc), k.w_acc);
+            acc = UnitAcc::correct(copy3_avr(&acc), a, map3(acc, T::from_acc), k.w_acc);
         }
-        *rest = self.unit.settle(acc, r);
+        *rest = copy3_avr(&self.unit.settle(acc, r));
     }
 }
 

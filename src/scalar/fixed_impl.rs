@@ -3,7 +3,7 @@
 
 use super::{map3, sealed, Coef, Format, Scalar};
 use crate::qmath::shift::Count;
-use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, U13, U16, U29, U8};
+use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, Unsigned, U13, U16, U29, U8};
 use fixed::{FixedI16, FixedI32};
 
 /// Implements [`Scalar`] for a signed fixed-point type of the `fixed` crate.
@@ -253,9 +253,11 @@ macro_rules! fixed_scalar {
                 // A coefficient of 1/4 or more (rare: a weight near one): out of line on
                 // AVR, so that the common path keeps its registers (5 saved, not 8). On
                 // the Cortex-M0 the same form cost up to 2 % (the 32-bit formats).
+                // `extern "C"` as `raw`: its `i64` returned through memory gave `raw` a
+                // stack frame on AVR, set up on every call.
                 #[cfg_attr(target_arch = "avr", cold, inline(never))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
-                fn shl_saturating(p: $wide, k: u32) -> $wide {
+                extern "C" fn shl_saturating(p: $wide, k: u32) -> $wide {
                     let lim = <$wide>::MAX >> k;
                     if p > lim {
                         <$wide>::MAX
@@ -284,7 +286,25 @@ macro_rules! fixed_scalar {
             fn newton(a: Self::Acc, x: Self, e: Self::Acc) -> Self::Acc {
                 // x·e/2 in accumulator units: (e · x) >> (F + 1), formed without
                 // overflow from e's high and low halves (|e| ≤ 2^(F+BITS−1)).
-                a.saturating_sub(wide_mul_shift(e, x.to_bits(), F::U32 + 1))
+                #[inline(always)]
+                fn step<G: Unsigned>(a: $wide, x: $bits, e: $wide) -> $wide {
+                    a.saturating_sub(wide_mul_shift(e, x, G::U32 + 1))
+                }
+                // The 32-bit formats on AVR: out of line with every argument and the
+                // result in registers: `extern "C"` (the Rust convention returns an `i64`
+                // through memory), the error by reference (two wide arguments and a narrow
+                // one do not fit the argument registers), the format a type parameter (a
+                // constant shift). (The 16-bit formats' step is shorter inline.)
+                #[cfg_attr(target_arch = "avr", inline(never))]
+                #[cfg_attr(not(target_arch = "avr"), inline(always))]
+                extern "C" fn wide_step<G: Unsigned>(a: $wide, x: $bits, e: &$wide) -> $wide {
+                    step::<G>(a, x, *e)
+                }
+                if cfg!(target_arch = "avr") && <$bits>::BITS > 16 {
+                    wide_step::<F>(a, x.to_bits(), &e)
+                } else {
+                    step::<F>(a, x.to_bits(), e)
+                }
             }
             const ROTATION_KERNEL: bool = <$bits as RotationKernel>::HAS;
             #[inline(always)]
