@@ -75,7 +75,8 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
 }
 
 impl<T: Scalar> Rotation<T> {
-    /// The step on the [`Scalar`] operations: every type without a rotation kernel.
+    /// The step on the [`Scalar`] operations: every type without a rotation kernel. (The
+    /// `copy3_avr` copies: component-wise on AVR, where each was a `memcpy` call.)
     #[inline]
     fn general_step(
         &mut self,
@@ -100,7 +101,6 @@ impl<T: Scalar> Rotation<T> {
         // article's weighted average; without a vote the estimate turns by the full
         // measured angle.
         let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.dt);
-        // (The copies component-wise on AVR: each a `memcpy` call there otherwise.)
         if let Some(a) = vote {
             acc = UnitAcc::correct(copy3_avr(&acc), a, map3(acc, T::from_acc), k.w_acc);
         }

@@ -290,17 +290,18 @@ macro_rules! fixed_scalar {
                 fn step<G: Unsigned>(a: $wide, x: $bits, e: $wide) -> $wide {
                     a.saturating_sub(wide_mul_shift(e, x, G::U32 + 1))
                 }
-                // The 32-bit formats on AVR: out of line with every argument and the
+                // The 32-bit formats: on AVR out of line with every argument and the
                 // result in registers: `extern "C"` (the Rust convention returns an `i64`
                 // through memory), the error by reference (two wide arguments and a narrow
                 // one do not fit the argument registers), the format a type parameter (a
-                // constant shift). (The 16-bit formats' step is shorter inline.)
+                // constant shift); inline elsewhere. (The 16-bit formats' step is shorter
+                // inline on AVR too.)
                 #[cfg_attr(target_arch = "avr", inline(never))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
                 extern "C" fn wide_step<G: Unsigned>(a: $wide, x: $bits, e: &$wide) -> $wide {
                     step::<G>(a, x, *e)
                 }
-                if cfg!(target_arch = "avr") && <$bits>::BITS > 16 {
+                if <$bits>::BITS > 16 {
                     wide_step::<F>(a, x.to_bits(), &e)
                 } else {
                     step::<F>(a, x.to_bits(), e)
