@@ -688,7 +688,7 @@ impl<T: Scalar> UnitAcc<T> {
                     e = T::len_err(now);
                 }
                 self.acc = copy3(&acc);
-                return now;
+                return copy3_avr(&now);
             }
         }
         match T::normalize3(now) {

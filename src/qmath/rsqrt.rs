@@ -45,16 +45,16 @@ fn rsqrt_seed(m16: u32) -> u32 {
 }
 
 /// `1/sqrt(m)` in Q31 (< 2^31) for `m = M 2^-30` in `[1, 4)` (`M` in `[2^30, 2^32)`): the
-/// seed, one Newton step in 16-bit precision, two with 32×32 high multiplies. Out of line on
-/// AVR: inlined, the compiler unrolled its loop (1.1 KB more flash for about 2 % of the
-/// 32-bit formats' AVR step).
+/// seed, one Newton step in 16-bit precision, `steps` (1 or 2) with 32×32 high multiplies.
+/// Out of line on AVR: inlined, the compiler unrolled its loop (1.1 KB more flash for about
+/// 2 % of the 32-bit formats' AVR step).
 #[cfg_attr(target_arch = "avr", inline(never))]
 #[cfg_attr(not(target_arch = "avr"), inline(always))]
-fn rsqrt_newton32(m: u32) -> u32 {
+fn rsqrt_newton32(m: u32, steps: u8) -> u32 {
     let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
     let mut y = y16 << 15; // Q31, < 2^31
     let mut k = 0;
-    while k < 2 {
+    while k < steps {
         // Rounded high products (not floors): the residual e carries no bias.
         let p = mul_hi_round_u32(y << 1, y << 1); // y^2, Q32 (< 2^32: y < 2^31)
         let mp = mul_hi_round_u32(m, p); // m y^2, Q30, within 2^-8 of 2^30
@@ -87,6 +87,12 @@ pub fn rsqrt_i32(x: i32, frac: u32) -> i32 {
 
 #[inline]
 fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
+    rsqrt_i32_steps::<FRAC>(x, 2)
+}
+
+/// [`rsqrt_i32`] with `steps` 32-bit Newton steps (2 in `rsqrt_i32`).
+#[inline(always)]
+fn rsqrt_i32_steps<const FRAC: u32>(x: i32, steps: u8) -> i32 {
     let frac = FRAC;
     if x <= 0 {
         return i32::MAX;
@@ -95,7 +101,7 @@ fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
     let lz = crate::qmath::shift::clz_u32(xu); // >= 1
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 }; // s = frac (mod 2)
     let m = xu << s; // [2^30, 2^32), m = M 2^-30 in [1, 4)
-    let y = rsqrt_newton32(m);
+    let y = rsqrt_newton32(m, steps);
     // value = m 2^(30 - s - frac); result = y 2^-31 2^-(30-s-frac)/2 2^frac = y 2^-sh.
     let sh = 46 - ((s + 3 * frac) / 2) as i32;
     if sh <= 0 {
@@ -106,21 +112,46 @@ fn rsqrt_i32_imp<const FRAC: u32>(x: i32) -> i32 {
     (((y >> (sh - 1) as u32) + 1) >> 1) as i32
 }
 
-/// [`rsqrt_i32`] for a sum of squares near one: `x` in `[2^(F−2), 2^(F+2))` (to `i32::MAX`
-/// for F = 29), with the bits of `rsqrt_i32` there (tested); an `x` outside is first clamped
-/// into that range. As [`rsqrt_i16_near_one`]: two normalization shifts told apart by one
-/// comparison, no leading-zero search, every shift a constant.
+/// The 32-bit Newton steps a unit vector of `frac` fractional bits needs: one step leaves a
+/// relative error of about 1.5·(2^−9.6)² = 2^−18.6 (the 16-bit step's error squared), a
+/// third of an LSB of a component up to one for `frac` ≤ 17 (measured in the tests); the
+/// finer formats take the second.
+const fn unit_steps(frac: u32) -> u8 {
+    if frac <= 17 {
+        1
+    } else {
+        2
+    }
+}
+
+/// The reciprocal root `normalize3` and `normalize2` take: [`rsqrt_i32`] with the Newton
+/// steps of [`unit_steps`] (one for `frac` ≤ 17, where `rsqrt_i32` takes two; the same bits
+/// for the finer formats), for a sum of squares near one, `x` in `[2^(F−2), 2^(F+2))` (to
+/// `i32::MAX` for F = 29); an `x` outside is first clamped into that range on AVR.
 ///
-/// Taken on AVR only, where it saves the leading-zero search and a run-time shift loop; on
-/// the Cortex-M0 it measured up to 0.4 % slower in I8F24 and I4F28 (and faster in I16F16),
-/// so there `normalize3` calls `rsqrt_i32`.
+/// On AVR the near-one form ([`rsqrt_i16_near_one`]'s way: two normalization shifts told
+/// apart by one comparison, no leading-zero search, every shift a constant), which saves the
+/// leading-zero search and a run-time shift loop there; on the Cortex-M0 it measured up to
+/// 0.4 % slower in I8F24 and I4F28 (and faster in I16F16), so elsewhere `rsqrt_i32`'s form.
+/// Both give the same bits on that range (tested).
 #[inline(always)]
 pub(crate) fn rsqrt_i32_near_one(x: i32, frac: u32) -> i32 {
     if cfg!(target_arch = "avr") {
         rsqrt_i32_near_one_form(x, frac)
     } else {
-        rsqrt_i32(x, frac)
+        rsqrt_i32_unit(x, frac)
     }
+}
+
+/// [`rsqrt_i32_near_one`]'s form off AVR: `rsqrt_i32`'s with [`unit_steps`].
+#[inline(always)]
+fn rsqrt_i32_unit(x: i32, frac: u32) -> i32 {
+    dispatch_i32!(rsqrt_i32_unit_imp, frac, x)
+}
+
+#[inline]
+fn rsqrt_i32_unit_imp<const FRAC: u32>(x: i32) -> i32 {
+    rsqrt_i32_steps::<FRAC>(x, const { unit_steps(FRAC) })
 }
 
 /// [`rsqrt_i32_near_one`]'s AVR form (compiled everywhere, so that the host tests it).
@@ -145,7 +176,7 @@ fn rsqrt_i32_near_one_imp<const FRAC: u32>(x: i32) -> i32 {
     let low = xu < 1 << FRAC;
     let m = xu << (30 - FRAC);
     let m = if low { m << 2 } else { m }; // [2^30, 2^32)
-    let y = rsqrt_newton32(m);
+    let y = rsqrt_newton32(m, const { unit_steps(FRAC) });
     // y >> (sh − 1), then rounded by the last bit.
     let y = y >> (29 - FRAC);
     let y = if low { y } else { y >> 1 };
@@ -254,8 +285,8 @@ mod tests {
         }
     }
 
-    /// The same for `rsqrt_i32`'s (AVR) form: every `frac`, the range's ends and 200,000
-    /// values across it, and values outside it.
+    /// The same for `rsqrt_i32`'s AVR form against the form taken elsewhere: every `frac`,
+    /// the range's ends and 200,000 values across it, and values outside it.
     #[test]
     fn near_one_is_rsqrt_i32() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
@@ -265,10 +296,10 @@ mod tests {
             let check = |x: i64| {
                 let x = x.clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 let inside = (x as i64).clamp(lo, hi) as i32;
-                // The AVR form (on the host `rsqrt_i32_near_one` is `rsqrt_i32` itself).
+                // The AVR form (on the host `rsqrt_i32_near_one` is `rsqrt_i32_unit`).
                 assert_eq!(
                     rsqrt_i32_near_one_form(x, frac),
-                    rsqrt_i32(inside, frac),
+                    rsqrt_i32_unit(inside, frac),
                     "{x} {frac}"
                 );
             };
@@ -291,6 +322,43 @@ mod tests {
                 let r = crate::qmath::xorshift64(&mut state);
                 check(lo + (r % (hi - lo + 1) as u64) as i64);
             }
+        }
+    }
+
+    /// The unit-vector root on the hot range `x` in [0.25, 2], against the exact value: for
+    /// `frac` 16 (every raw value) and 17 (every 8th) the one-step form stays within the
+    /// measured bounds, 0.7576 and 1.0997 LSB (largest where the root nears 2: a relative
+    /// error below 2^−17.2); for `frac` 18..=29 it is `rsqrt_i32` itself, bit for bit.
+    #[test]
+    fn unit_root_bounds() {
+        for frac in 16..=29u32 {
+            let (lo, hi) = (1i64 << (frac - 2), 1i64 << (frac + 1));
+            let stride = match frac {
+                16 => 1,
+                17 => 8,
+                _ => (hi - lo) / 100_000,
+            };
+            let (mut worst, mut worst_rel) = (0.0f64, 0.0f64);
+            let mut x = lo;
+            while x <= hi {
+                let one = (1u64 << frac) as f64;
+                let exact = one / (x as f64 / one).sqrt();
+                let unit = rsqrt_i32_near_one(x as i32, frac);
+                let err = (unit as f64 - exact).abs();
+                worst = worst.max(err);
+                worst_rel = worst_rel.max((err - 0.5).max(0.0) / exact);
+                if frac >= 18 {
+                    assert_eq!(unit, rsqrt_i32(x as i32, frac), "{x} {frac}");
+                }
+                x += stride;
+            }
+            match frac {
+                16 => assert!(worst <= 0.7576, "{worst}"),
+                17 => assert!(worst <= 1.0997, "{worst}"),
+                _ => {}
+            }
+            // Beyond the final rounding's half LSB, the root's own relative error.
+            assert!(worst_rel < 2f64.powf(-17.2), "{frac} {worst_rel}");
         }
     }
 }

@@ -86,7 +86,10 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
                 T::acc_mul_coef(l1, a1.sub_s(n1), self.k),
                 T::acc_mul_coef(l2, a2.sub_s(n2), self.k),
             ];
-            T::normalize3(map3(lpf, T::from_acc)).map(|(u, _)| u)
+            match T::normalize3(map3(lpf, T::from_acc)) {
+                Some((u, _)) => Some(copy3_avr(&u)),
+                None => None,
+            }
         } else {
             None
         };
