@@ -637,6 +637,7 @@ impl<T: Scalar> UnitAcc<T> {
 
     /// `acc + w·(a − r)` per component, in the accumulator's precision.
     #[inline]
+    #[cfg_attr(target_arch = "avr", optimize(speed))]
     pub(crate) fn correct(acc: [T::Acc; 3], a: [T; 3], r: [T; 3], w: Coef<T>) -> [T::Acc; 3] {
         let ([a0, a1, a2], [r0, r1, r2], [c0, c1, c2]) = (a, r, acc);
         [
@@ -654,6 +655,7 @@ impl<T: Scalar> UnitAcc<T> {
     /// otherwise. Beyond 1/2 (a huge turn), and always for floats, an exact normalization.
     /// Returns `Rest`, unchanged from `prev` when `acc` is zero or not finite.
     #[inline]
+    #[cfg_attr(target_arch = "avr", optimize(speed))]
     pub(crate) fn settle(&mut self, mut acc: [T::Acc; 3], prev: [T; 3]) -> [T; 3] {
         let mut now = map3(acc, T::from_acc);
         // Components within ±1.22 keep the exact length error inside the accumulator.
@@ -731,6 +733,7 @@ pub(crate) fn sub3<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
 
 /// `a × b`.
 #[inline]
+#[cfg_attr(target_arch = "avr", optimize(speed))]
 pub(crate) fn cross<T: Scalar>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     let ([a0, a1, a2], [b0, b1, b2]) = (a, b);
     [
@@ -754,6 +757,7 @@ pub(crate) fn dot<T: Scalar>(a: [T; 3], b: [T; 3]) -> T {
 /// keep its precision; without it the part of `v` across `ω` would grow by `|d|²/2` per
 /// step and tilt the vector.
 #[inline]
+#[cfg_attr(target_arch = "avr", optimize(speed))]
 pub(crate) fn turn<T: Scalar>(
     v: [T::Acc; 3],
     now: [T; 3],

@@ -47,9 +47,15 @@
 #![cfg_attr(target_arch = "avr", feature(asm_experimental_arch))]
 // On AVR (a nightly target: the asm feature above) the step is optimized for speed in an
 // image built for size (opt-level "z", which keeps every 16-bit image within the
-// ATmega328P's flash): `Estimator::update` alone. Measured: 0.3–4.5 % fewer cycles in the
-// 16-bit formats for −52 to +562 B of flash, 0.2–0.9 % in I16F16 for 0.5–0.9 KB (the same
-// attribute on `normalize3` and the accumulator multiply cost more flash than it saved).
+// ATmega328P's flash): `Estimator::update` (measured: 0.3–4.5 % fewer cycles in the 16-bit
+// formats for −52 to +562 B of flash, 0.2–0.9 % in I16F16 for 0.5–0.9 KB), and the parts of
+// the step the compiler keeps out of line: the second-order turn and its cross products,
+// the correction and the length step of the accumulator, the low-pass vote, and the 32-bit
+// formats' accumulator multiply, Newton step, reciprocal root and 64-bit shift (measured on
+// the ATmega328P, `Config::rotation()`: I16F16 27,172 → 25,619 cycles for +622 B, I6F10
+// 9,958 → 9,485 for +816 B; at opt-level "z" a `match` is a chain of compares and a
+// function's registers are saved even where they are not needed). `normalize3` stays at
+// "z": there the attribute made the 16-bit steps slower and added up to 1.2 KB.
 #![cfg_attr(target_arch = "avr", feature(optimize_attribute))]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 

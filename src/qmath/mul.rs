@@ -224,6 +224,76 @@ sat_by_sign_extension!(
     i32
 );
 
+/// Saturating `+` and `−`, with `COLD` the saturation off the common path: the sum
+/// (difference) and its overflow flag, the clamp in a function marked cold; without,
+/// `saturating_add` / `saturating_sub`. The same values either way. On AVR the
+/// `saturating_*` expansion selects its result a byte at a time (a compare and a branch
+/// per byte, on every call), where the cold form's common path is the add and one test of
+/// the sign bytes. Measured, the cold form makes the 32-bit formats' steps up to 0.7 %
+/// faster on the ATmega328P and 2 % on the Cortex-M0, and the 16-bit formats' up to 0.6 %
+/// slower on the ATmega328P: the formats choose by width.
+pub(crate) trait SatArith: Sized {
+    /// `self + rhs`, clamped to the type.
+    fn add_sat<const COLD: bool>(self, rhs: Self) -> Self;
+    /// `self − rhs`, clamped to the type.
+    fn sub_sat<const COLD: bool>(self, rhs: Self) -> Self;
+}
+
+/// The clamp of [`SatArith`]'s cold form: off AVR a function marked cold and kept out of
+/// line, so that the compiler lays its branch out off the common path (inlined, it lost
+/// the mark: the Cortex-M0's I16F16 `Config::rotation()` step 6,110 cycles with the call,
+/// 6,434 inline); on AVR inline, where the call's saved registers cost more (26,181
+/// against 25,619 ATmega328P cycles) and the layout did not change the common path.
+trait Saturated {
+    fn saturated(negative: bool) -> Self;
+}
+
+#[inline(always)]
+fn saturated<T: Saturated>(negative: bool) -> T {
+    T::saturated(negative)
+}
+
+macro_rules! sat_arith {
+    ($($t:ty),*) => {$(
+        impl SatArith for $t {
+            #[inline(always)]
+            fn add_sat<const COLD: bool>(self, rhs: Self) -> Self {
+                if !COLD {
+                    return self.saturating_add(rhs);
+                }
+                let (s, overflow) = self.overflowing_add(rhs);
+                if overflow {
+                    // Both operands have the sign of the true sum.
+                    saturated(self < 0)
+                } else {
+                    s
+                }
+            }
+            #[inline(always)]
+            fn sub_sat<const COLD: bool>(self, rhs: Self) -> Self {
+                if !COLD {
+                    return self.saturating_sub(rhs);
+                }
+                let (d, overflow) = self.overflowing_sub(rhs);
+                if overflow {
+                    // The operands' signs differ; the true difference has `self`'s.
+                    saturated(self < 0)
+                } else {
+                    d
+                }
+            }
+        }
+        impl Saturated for $t {
+            #[cfg_attr(not(target_arch = "avr"), cold, inline(never))]
+            #[cfg_attr(target_arch = "avr", inline(always))]
+            fn saturated(negative: bool) -> Self {
+                if negative { <$t>::MIN } else { <$t>::MAX }
+            }
+        }
+    )*};
+}
+sat_arith!(i16, i32, i64);
+
 /// `x` clamped to `[i32::MIN, i32::MAX]`: on AVR [`sat_i32_by_sign_extension`]; elsewhere
 /// by `try_from` (the one-comparison form cost the Cortex-M0 2–3 % on the 32-bit formats'
 /// rotation and tuned steps, two range tests 2 %).
@@ -388,6 +458,46 @@ mod tests {
                 assert_eq!(mul_i32_i32_i64_portable(a, b), want, "{a} {b}");
                 assert_eq!(mul_i32_i32_i64_parts(a, b), want, "{a} {b}");
             }
+        }
+    }
+
+    /// The cold `add_sat` and `sub_sat` are `saturating_add` and `saturating_sub`: every
+    /// `i16` against the edges and the values near zero; for `i32` and `i64` 200,000 seeded
+    /// pairs of every magnitude and the overflowing edges.
+    #[test]
+    fn sat_arith_is_saturating() {
+        let edges16: [i16; 9] = [
+            i16::MIN,
+            i16::MIN + 1,
+            -2,
+            -1,
+            0,
+            1,
+            2,
+            i16::MAX - 1,
+            i16::MAX,
+        ];
+        for a in i16::MIN..=i16::MAX {
+            for &b in &edges16 {
+                assert_eq!(a.add_sat::<true>(b), a.saturating_add(b), "{a} {b}");
+                assert_eq!(a.sub_sat::<true>(b), a.saturating_sub(b), "{a} {b}");
+                assert_eq!(b.add_sat::<true>(a), b.saturating_add(a), "{b} {a}");
+                assert_eq!(b.sub_sat::<true>(a), b.saturating_sub(a), "{b} {a}");
+            }
+        }
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..200_000 {
+            let r = crate::qmath::xorshift64(&mut state);
+            let (a, b) = (r as i64, (r.rotate_left(29) as i64) >> (r % 7));
+            assert_eq!(a.add_sat::<true>(b), a.saturating_add(b), "{a} {b}");
+            assert_eq!(a.sub_sat::<true>(b), a.saturating_sub(b), "{a} {b}");
+            let (a, b) = (a as i32, b as i32);
+            assert_eq!(a.add_sat::<true>(b), a.saturating_add(b), "{a} {b}");
+            assert_eq!(a.sub_sat::<true>(b), a.saturating_sub(b), "{a} {b}");
+        }
+        for (a, b) in [(i64::MAX, 1), (i64::MIN, -1), (i64::MIN, 1), (i64::MAX, -1)] {
+            assert_eq!(a.add_sat::<true>(b), a.saturating_add(b));
+            assert_eq!(a.sub_sat::<true>(b), a.saturating_sub(b));
         }
     }
 }

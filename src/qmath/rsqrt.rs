@@ -44,13 +44,18 @@ fn rsqrt_seed(m16: u32) -> u32 {
     RSQRT_SEED_Q16[k] as u32
 }
 
-/// `1/sqrt(m)` in Q31 (< 2^31) for `m = M 2^-30` in `[1, 4)` (`M` in `[2^30, 2^32)`): the
-/// seed, one Newton step in 16-bit precision, `steps` (1 or 2) with 32×32 high multiplies.
-/// Out of line on AVR: inlined, the compiler unrolled its loop (1.1 KB more flash for about
-/// 2 % of the 32-bit formats' AVR step).
-#[cfg_attr(target_arch = "avr", inline(never))]
+/// `1/sqrt(m)` in Q31 (< 2^31) for `m = M 2^-30` in `[1, 4)` (`M` in `[2^30, 2^32)`, or
+/// `M / 4` given with `times4`): the seed, one Newton step in 16-bit precision, `steps` (1
+/// or 2) with 32×32 high multiplies. Out of line on AVR: inlined, the compiler unrolled its
+/// loop (1.1 KB more flash for about 2 % of the 32-bit formats' AVR step).
+///
+/// (`times4`: the near-one form's two normalization shifts, applied here. In its caller the
+/// compiler merged `x << c` and the conditional `<< 2` into one shift by a run-time count,
+/// a loop of one bit a round on AVR, where `x << c` alone is a few byte moves.)
+#[cfg_attr(target_arch = "avr", inline(never), optimize(speed))]
 #[cfg_attr(not(target_arch = "avr"), inline(always))]
-fn rsqrt_newton32(m: u32, steps: u8) -> u32 {
+fn rsqrt_newton32(m: u32, times4: bool, steps: u8) -> u32 {
+    let m = if times4 { m << 2 } else { m };
     let y16 = rsqrt_newton16(m >> 16, rsqrt_seed(m >> 16));
     let mut y = y16 << 15; // Q31, < 2^31
     let mut k = 0;
@@ -101,7 +106,7 @@ fn rsqrt_i32_steps<const FRAC: u32>(x: i32, steps: u8) -> i32 {
     let lz = crate::qmath::shift::clz_u32(xu); // >= 1
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 }; // s = frac (mod 2)
     let m = xu << s; // [2^30, 2^32), m = M 2^-30 in [1, 4)
-    let y = rsqrt_newton32(m, steps);
+    let y = rsqrt_newton32(m, false, steps);
     // value = m 2^(30 - s - frac); result = y 2^-31 2^-(30-s-frac)/2 2^frac = y 2^-sh.
     let sh = 46 - ((s + 3 * frac) / 2) as i32;
     if sh <= 0 {
@@ -174,13 +179,14 @@ fn rsqrt_i32_near_one_imp<const FRAC: u32>(x: i32) -> i32 {
     // rsqrt_i32's shift s is 32 − F below 2^F and 30 − F from there; its final shift
     // sh = 46 − (s + 3F)/2 is then 30 − F or 31 − F.
     let low = xu < 1 << FRAC;
-    let m = xu << (30 - FRAC);
-    let m = if low { m << 2 } else { m }; // [2^30, 2^32)
-    let y = rsqrt_newton32(m, const { unit_steps(FRAC) });
-    // y >> (sh − 1), then rounded by the last bit.
-    let y = y >> (29 - FRAC);
-    let y = if low { y } else { y >> 1 };
-    ((y + 1) >> 1) as i32
+    // m = x·2^s in [2^30, 2^32): the two cases differ by two bits only, taken inside.
+    let y = rsqrt_newton32(xu << (30 - FRAC), low, const { unit_steps(FRAC) });
+    // y >> (sh − 1), then rounded by the last bit: with `t = y >> (29 − F)`, `(t + 1) >> 1`
+    // below 2^F and `((t >> 1) + 1) >> 1 = (t + 2) >> 2` from there (written so, each
+    // shift stays a constant: as `t >> 1` the compiler merged it with the first into one
+    // shift by a run-time count, a loop on AVR).
+    let t = y >> (29 - FRAC);
+    (if low { (t + 1) >> 1 } else { (t + 2) >> 2 }) as i32
 }
 
 /// 16-bit [`rsqrt_i32`]: `1 / sqrt(x)` saturating at `i16::MAX`, `x <= 0 -> i16::MAX`.

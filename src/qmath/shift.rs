@@ -106,8 +106,29 @@ pub(crate) fn shr_i64(v: i64, k: u32) -> i64 {
 /// last 0–7 bits as one of eight. `extern "C"`, as `mul_i32_i32_i64_parts`: the `i64` in
 /// registers both ways on AVR (the Rust convention passes it through memory).
 #[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
-#[cfg_attr(target_arch = "avr", inline(never))]
+#[cfg_attr(target_arch = "avr", inline(never), optimize(speed))]
 extern "C" fn shr_i64_by_bytes(v: i64, k: u8) -> i64 {
+    by_bytes_i64(v, k)
+}
+
+/// [`shr_i64`] with [`shr_i64_by_bytes`]'s body in place on AVR, for the accumulator
+/// multiply: one out-of-line function that takes most of a 32-bit format's run-time
+/// shifts, where the call and its saved registers cost more than a copy of the body.
+#[inline(always)]
+pub(crate) fn shr_i64_inline(v: i64, k: u32) -> i64 {
+    #[cfg(target_arch = "avr")]
+    {
+        by_bytes_i64(v, k as u8)
+    }
+    #[cfg(not(target_arch = "avr"))]
+    {
+        shr_i64_funnel(v, k)
+    }
+}
+
+/// The whole bytes, then the last bits, each as a constant shift.
+#[inline(always)]
+fn by_bytes_i64(v: i64, k: u8) -> i64 {
     let v = match (k >> 3) & 7 {
         0 => v,
         1 => v >> 8,

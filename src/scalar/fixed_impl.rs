@@ -2,6 +2,7 @@
 //! and `FixedI16<F>` (8 ≤ F ≤ 13), on the kernels of [`crate::qmath`].
 
 use super::{map3, sealed, Coef, Format, Scalar};
+use crate::qmath::mul::SatArith;
 use crate::qmath::shift::Count;
 use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, Unsigned, U13, U16, U29, U8};
 use fixed::{FixedI16, FixedI32};
@@ -59,11 +60,17 @@ macro_rules! fixed_scalar {
             }
             #[inline(always)]
             fn add_s(self, rhs: Self) -> Self {
-                self.saturating_add(rhs)
+                Self::from_bits(
+                    self.to_bits()
+                        .add_sat::<{ <$bits>::BITS > 16 }>(rhs.to_bits()),
+                )
             }
             #[inline(always)]
             fn sub_s(self, rhs: Self) -> Self {
-                self.saturating_sub(rhs)
+                Self::from_bits(
+                    self.to_bits()
+                        .sub_sat::<{ <$bits>::BITS > 16 }>(rhs.to_bits()),
+                )
             }
             #[inline(always)]
             fn mul_s(self, rhs: Self) -> Self {
@@ -235,7 +242,7 @@ macro_rules! fixed_scalar {
                 // `extern "C"` as `qmath::mul::mul_i32_i32_i64_parts`: the 32-bit formats'
                 // `i64` comes back in registers, not through memory (I16F16
                 // `Config::rotation()` 34,701 → 34,223 ATmega cycles).
-                #[cfg_attr(target_arch = "avr", inline(never))]
+                #[cfg_attr(target_arch = "avr", inline(never), optimize(speed))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
                 extern "C" fn raw(a: $wide, x: $bits, mant: $bits, s: Count) -> $wide {
                     let p = $mul(x, mant); // exact: |mant| < 2^(BITS−1)
@@ -248,7 +255,7 @@ macro_rules! fixed_scalar {
                     } else {
                         shl_saturating(p, (g - s) as u32)
                     };
-                    a.saturating_add(term)
+                    a.add_sat::<{ <$bits>::BITS > 16 }>(term)
                 }
                 // A coefficient of 1/4 or more (rare: a weight near one): out of line on
                 // AVR, so that the common path keeps its registers (5 saved, not 8). On
@@ -288,7 +295,7 @@ macro_rules! fixed_scalar {
                 // overflow from e's high and low halves (|e| ≤ 2^(F+BITS−1)).
                 #[inline(always)]
                 fn step<G: Unsigned>(a: $wide, x: $bits, e: $wide) -> $wide {
-                    a.saturating_sub(wide_mul_shift(e, x, G::U32 + 1))
+                    a.sub_sat::<{ <$bits>::BITS > 16 }>(wide_mul_shift(e, x, G::U32 + 1))
                 }
                 // The 32-bit formats: on AVR out of line with every argument and the
                 // result in registers: `extern "C"` (the Rust convention returns an `i64`
@@ -296,7 +303,7 @@ macro_rules! fixed_scalar {
                 // one do not fit the argument registers), the format a type parameter (a
                 // constant shift); inline elsewhere. (The 16-bit formats' step is shorter
                 // inline on AVR too.)
-                #[cfg_attr(target_arch = "avr", inline(never))]
+                #[cfg_attr(target_arch = "avr", inline(never), optimize(speed))]
                 #[cfg_attr(not(target_arch = "avr"), inline(always))]
                 extern "C" fn wide_step<G: Unsigned>(a: $wide, x: $bits, e: &$wide) -> $wide {
                     step::<G>(a, x, *e)
@@ -342,7 +349,18 @@ macro_rules! fixed_scalar {
                 // high half is the largest value and the rounding bit is set).
                 let hi = (a >> <$bits>::BITS) as $bits; // exact: within the narrow type
                 let up = ((a >> (<$bits>::BITS - 1)) & 1) as $bits;
-                Self::from_bits(hi.saturating_add(up))
+                if cfg!(target_arch = "avr") && <$bits>::BITS > 16 {
+                    // The same bits as `(a + 2^(BITS−1)) >> BITS` saturated in the wide
+                    // type (it overflows exactly when `hi` is the largest value and `up`
+                    // is set): one add of a constant and its overflow test, where on AVR
+                    // the narrow sum's overflow test took twice the instructions (the
+                    // 32-bit formats' steps 1.1–1.2 % faster; on the Cortex-M0 2.7 %
+                    // slower).
+                    let half = (1 as $wide) << (<$bits>::BITS - 1);
+                    Self::from_bits((a.add_sat::<true>(half) >> <$bits>::BITS) as $bits)
+                } else {
+                    Self::from_bits(hi.add_sat::<{ <$bits>::BITS > 16 }>(up))
+                }
             }
         }
     };
@@ -477,7 +495,7 @@ fixed_scalar!(
     crate::qmath::mul::mul_i32_i32_i64,
     crate::qmath::mul::sat_i32,
     crate::qmath::shift::shr_i64,
-    crate::qmath::shift::shr_i64,
+    crate::qmath::shift::shr_i64_inline,
     crate::qmath::shift::clz_u32_near,
     crate::qmath::atan2_i32,
     crate::qmath::sin_cos_i32,

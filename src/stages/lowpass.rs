@@ -48,7 +48,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     fn reset(&mut self, accel: [T; 3]) {
         self.state = map3(accel, T::to_acc);
     }
-    #[cfg_attr(target_arch = "avr", inline(never))]
+    #[cfg_attr(target_arch = "avr", inline(never), optimize(speed))]
     fn vote(
         &mut self,
         rest: [T; 3],
