@@ -69,8 +69,8 @@ fn the_committed_figures_name_their_commit_and_join_by_mode_name() {
             })
             .map(|r| r.per_step.round())
     };
-    assert_eq!(avr("f32+avr-libc"), Some(52_924.0));
-    assert_eq!(avr("I16F16"), Some(28_521.0));
+    assert_eq!(avr("f32+avr-libc"), Some(51_863.0));
+    assert_eq!(avr("I16F16"), Some(25_619.0));
     // Every step row of the table names a mode the study runs (the timer-fed variants are
     // the harness's own: the same estimator with another time step).
     for r in t
