@@ -294,6 +294,15 @@ macro_rules! sat_arith {
 }
 sat_arith!(i16, i32, i64);
 
+/// `(a + 2^31) >> 32` saturated in `i64`: the high half of `a` rounded by its low half, as
+/// `(a >> 32).saturating_add(bit 31 of a)` (the sum overflows exactly when the high half is
+/// `i32::MAX` and the bit is set; tested equal), in one add of a constant and its overflow
+/// test. The 32-bit formats' `from_acc` on AVR.
+#[inline(always)]
+pub(crate) fn round_high_i64(a: i64) -> i32 {
+    (a.add_sat::<true>(1 << 31) >> 32) as i32
+}
+
 /// `x` clamped to `[i32::MIN, i32::MAX]`: on AVR [`sat_i32_by_sign_extension`]; elsewhere
 /// by `try_from` (the one-comparison form cost the Cortex-M0 2–3 % on the 32-bit formats'
 /// rotation and tuned steps, two range tests 2 %).
@@ -498,6 +507,34 @@ mod tests {
         for (a, b) in [(i64::MAX, 1), (i64::MIN, -1), (i64::MIN, 1), (i64::MAX, -1)] {
             assert_eq!(a.add_sat::<true>(b), a.saturating_add(b));
             assert_eq!(a.sub_sat::<true>(b), a.saturating_sub(b));
+        }
+    }
+    /// `round_high_i64` is the high half plus the rounding bit, saturated: the edges of
+    /// `i64`, every rounding boundary near them and near zero, and 200,000 seeded values.
+    #[test]
+    fn round_high_is_saturated_rounding() {
+        extern crate std;
+        let reference = |a: i64| ((a >> 32) as i32).saturating_add(((a >> 31) & 1) as i32);
+        let mut cases = std::vec::Vec::new();
+        for base in [
+            i64::MIN,
+            i64::MAX,
+            0,
+            i64::MAX - (1 << 31),
+            i64::MIN + (1 << 31),
+        ] {
+            for d in -3..=3i64 {
+                cases.push(base.wrapping_add(d));
+                cases.push(base.wrapping_add(d).wrapping_add(1 << 31));
+                cases.push(base.wrapping_add(d).wrapping_sub(1 << 31));
+            }
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..200_000 {
+            cases.push(crate::qmath::xorshift64(&mut state) as i64);
+        }
+        for a in cases {
+            assert_eq!(round_high_i64(a), reference(a), "{a}");
         }
     }
 }

@@ -356,8 +356,7 @@ macro_rules! fixed_scalar {
                     // the narrow sum's overflow test took twice the instructions (the
                     // 32-bit formats' steps 1.1–1.2 % faster; on the Cortex-M0 2.7 %
                     // slower).
-                    let half = (1 as $wide) << (<$bits>::BITS - 1);
-                    Self::from_bits((a.add_sat::<true>(half) >> <$bits>::BITS) as $bits)
+                    Self::from_bits(crate::qmath::mul::round_high_i64(a as i64) as $bits)
                 } else {
                     Self::from_bits(hi.add_sat::<{ <$bits>::BITS > 16 }>(up))
                 }
