@@ -76,7 +76,9 @@ impl<T: Scalar> Mode<T> for Rotation<T> {
 
 impl<T: Scalar> Rotation<T> {
     /// The step on the [`Scalar`] operations: every type without a rotation kernel. (The
-    /// `copy3_avr` copies: component-wise on AVR, where each was a `memcpy` call.)
+    /// `copy3_avr` copies: component-wise on AVR, where each was a `memcpy` call. `settle`
+    /// copies its result so too; the copies of it here still save the I16F16
+    /// `Config::rotation()` step 161 ATmega328P cycles, where its rotation mode is even.)
     #[inline]
     fn general_step(
         &mut self,

@@ -248,11 +248,6 @@ trait Saturated {
     fn saturated(negative: bool) -> Self;
 }
 
-#[inline(always)]
-fn saturated<T: Saturated>(negative: bool) -> T {
-    T::saturated(negative)
-}
-
 macro_rules! sat_arith {
     ($($t:ty),*) => {$(
         impl SatArith for $t {
@@ -264,7 +259,7 @@ macro_rules! sat_arith {
                 let (s, overflow) = self.overflowing_add(rhs);
                 if overflow {
                     // Both operands have the sign of the true sum.
-                    saturated(self < 0)
+                    Self::saturated(self < 0)
                 } else {
                     s
                 }
@@ -277,7 +272,7 @@ macro_rules! sat_arith {
                 let (d, overflow) = self.overflowing_sub(rhs);
                 if overflow {
                     // The operands' signs differ; the true difference has `self`'s.
-                    saturated(self < 0)
+                    Self::saturated(self < 0)
                 } else {
                     d
                 }

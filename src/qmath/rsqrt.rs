@@ -118,9 +118,9 @@ fn rsqrt_i32_steps<const FRAC: u32>(x: i32, steps: u8) -> i32 {
 }
 
 /// The 32-bit Newton steps a unit vector of `frac` fractional bits needs: one step leaves a
-/// relative error of about 1.5·(2^−9.6)² = 2^−18.6 (the 16-bit step's error squared), a
-/// third of an LSB of a component up to one for `frac` ≤ 17 (measured in the tests); the
-/// finer formats take the second.
+/// relative error of about 1.5·(2^−9.6)² = 2^−18.6 (the 16-bit step's error squared;
+/// measured below 2^−18.65 in the tests), at most a third of an LSB of a component up to one
+/// for `frac` ≤ 17; the finer formats take the second.
 const fn unit_steps(frac: u32) -> u8 {
     if frac <= 17 {
         1
@@ -332,18 +332,15 @@ mod tests {
     }
 
     /// The unit-vector root on the hot range `x` in [0.25, 2], against the exact value: for
-    /// `frac` 16 (every raw value) and 17 (every 8th) the one-step form stays within the
-    /// measured bounds, 0.7576 and 1.0997 LSB (largest where the root nears 2: a relative
-    /// error below 2^−17.2); for `frac` 18..=29 it is `rsqrt_i32` itself, bit for bit.
+    /// `frac` 16 and 17 (every raw value) the one-step form stays within the measured
+    /// bounds, 0.7576 and 1.0997 LSB (largest where the root nears 2), and beyond the final
+    /// rounding's half LSB within the measured relative error 2^−18.65 (at frac 17); for
+    /// `frac` 18..=29 it is `rsqrt_i32` itself, bit for bit.
     #[test]
     fn unit_root_bounds() {
         for frac in 16..=29u32 {
             let (lo, hi) = (1i64 << (frac - 2), 1i64 << (frac + 1));
-            let stride = match frac {
-                16 => 1,
-                17 => 8,
-                _ => (hi - lo) / 100_000,
-            };
+            let stride = if frac <= 17 { 1 } else { (hi - lo) / 100_000 };
             let (mut worst, mut worst_rel) = (0.0f64, 0.0f64);
             let mut x = lo;
             while x <= hi {
@@ -364,7 +361,7 @@ mod tests {
                 _ => {}
             }
             // Beyond the final rounding's half LSB, the root's own relative error.
-            assert!(worst_rel < 2f64.powf(-17.2), "{frac} {worst_rel}");
+            assert!(worst_rel < 2f64.powf(-18.65), "{frac} {worst_rel}");
         }
     }
 }
