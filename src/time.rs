@@ -82,8 +82,16 @@ pub struct TickClock<T: Scalar> {
 }
 
 impl<T: Scalar> TickClock<T> {
-    /// A timer running at `ticks_per_second` (≥ 1), in integer arithmetic.
+    /// The fastest timer accepted, ticks per second (2^31 − 1: every count of up to a second
+    /// then fits 31 bits).
+    pub const MAX_TICKS_PER_SECOND: u32 = i32::MAX as u32;
+
+    /// A timer running at `ticks_per_second` (1 to [`Self::MAX_TICKS_PER_SECOND`]), in
+    /// integer arithmetic.
     pub const fn new(ticks_per_second: u32) -> Result<Self, ConfigError> {
+        if ticks_per_second > Self::MAX_TICKS_PER_SECOND {
+            return Err(ConfigError::TimeStep);
+        }
         match Coef::from_ratio(1, ticks_per_second) {
             Some(per_tick) if ticks_per_second > 0 => Ok(TickClock {
                 per_tick,
@@ -100,7 +108,7 @@ impl<T: Scalar> TickClock<T> {
         if ticks == 0 || ticks > self.max_ticks {
             return Err(ConfigError::TimeStep);
         }
-        let coef = self.per_tick.mul_count(ticks);
+        let coef = self.per_tick.mul_ticks(ticks);
         if coef.is_positive() {
             Ok(TimeStep { coef })
         } else {

@@ -131,6 +131,18 @@ fn tick_clock<T: Scalar>() {
     let one = clock.step(1_000_000).unwrap().seconds();
     assert!((one - 1.0).abs() <= coef_lsb::<T>(1.0), "{name}: {one}");
     assert_eq!(TickClock::<T>::new(0), Err(ConfigError::TimeStep));
+    // The fastest clock: 2^31 − 1 ticks per second, its counts to one second.
+    let max = TickClock::<T>::MAX_TICKS_PER_SECOND;
+    assert_eq!(TickClock::<T>::new(max + 1), Err(ConfigError::TimeStep));
+    let fast = TickClock::<T>::new(max).unwrap();
+    for n in [1, 2, 1 << 30, max] {
+        let got = fast.step(n).unwrap().seconds();
+        let want = n as f64 / max as f64;
+        assert!(
+            (got - want).abs() <= 2.0 * coef_lsb::<T>(want),
+            "{name}: {n} of {max} = {got:e} s"
+        );
+    }
     // 10,000 ticks of a 1 MHz timer is the step of 100 Hz, to one coefficient LSB.
     let ticks = clock.step(10_000).unwrap().seconds();
     let hz = TimeStep::<T>::from_hz(100).unwrap().seconds();

@@ -40,6 +40,39 @@ fn shr_i32_as<const INLINE: bool>(v: i32, k: u32) -> i32 {
     }
 }
 
+/// `v << k` (`k` in `0..=31`, the bits shifted out discarded): on AVR the whole bytes as
+/// one of four constant shifts, then the last bits as a constant shift each (a run-time
+/// count is a loop of one bit a round there); elsewhere the plain shift.
+#[inline(always)]
+pub(crate) fn shl_u32(v: u32, k: u32) -> u32 {
+    if cfg!(target_arch = "avr") {
+        shl_u32_by_bytes(v, k as u8)
+    } else {
+        v << (k & 31)
+    }
+}
+
+/// [`shl_u32`]'s AVR form (compiled everywhere, so that the host tests it).
+#[inline(always)]
+fn shl_u32_by_bytes(v: u32, k: u8) -> u32 {
+    let v = match (k >> 3) & 3 {
+        0 => v,
+        1 => v << 8,
+        2 => v << 16,
+        _ => v << 24,
+    };
+    match k & 7 {
+        0 => v,
+        1 => v << 1,
+        2 => v << 2,
+        3 => v << 3,
+        4 => v << 4,
+        5 => v << 5,
+        6 => v << 6,
+        _ => v << 7,
+    }
+}
+
 /// [`shr_i32`]'s AVR form (compiled everywhere, so that the host tests it): `k` < 32 as
 /// its low byte; the whole bytes as one of four constant shifts (measured 1–4 % faster
 /// steps on the simulated ATmega328P than two compares of the count, in every 16-bit
@@ -301,6 +334,9 @@ mod tests {
                 assert_eq!(shr_i32_inline(w, k), w >> k);
                 assert_eq!(shr_i32_by_bytes::<false>(w, k as u8), w >> k, "{w} {k}");
                 assert_eq!(shr_i32_by_bytes::<true>(w, k as u8), w >> k, "{w} {k}");
+                let u = w as u32;
+                assert_eq!(shl_u32(u, k), u << k, "{u} {k}");
+                assert_eq!(shl_u32_by_bytes(u, k as u8), u << k, "{u} {k}");
             }
         }
         for &v in &[i64::MIN, i64::MAX, -1, 0, 1] {

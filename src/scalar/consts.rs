@@ -18,7 +18,7 @@
 
 use super::{Format, Scalar};
 use crate::qmath::mul::{mul_i16_i16_i32, mul_i16_u16_i32, mul_i32_i32_i64, sat_i16, sat_i32};
-use crate::qmath::shift::{clz_u32, shr_i32, shr_i64, Count};
+use crate::qmath::shift::{clz_u32, shl_u32, shr_i32, shr_i64, Count};
 use core::marker::PhantomData;
 
 /// `2^e` as `f64`, exact for `−1074 ≤ e ≤ 1023`; usable in `const`.
@@ -355,9 +355,30 @@ impl<T: Scalar> Coef<T> {
                 // a 64 × 64 library call) of 61 or 62 bits, rounded by `product`'s constant
                 // shifts (no 64-bit leading-zero count). The same bits as the general form.
                 let up = 31 - len;
-                let p = mul_i32_i32_i64(self.mant, (n << up) as i32);
+                let p = mul_i32_i32_i64(self.mant, shl_u32(n, up) as i32);
                 Self::product(p, self.shift as i32 + up as i32, bits)
             }
+        }
+    }
+
+    /// [`Coef::mul_count`] for a [`TickClock`](crate::TickClock): `self` positive (so
+    /// normalized) and `n` in `1..2^31`, the clock's limits. In a 32-bit format the product
+    /// of the two normalized factors is rounded by [`Coef::counted_i32`] alone, the general
+    /// normalization not linked (zero outside the limits: the clock then reports an error);
+    /// the same bits as `mul_count` within them.
+    #[inline]
+    pub(crate) fn mul_ticks(self, n: u32) -> Self {
+        match T::FORMAT {
+            Format::Fixed { bits, .. } if bits > 16 => {
+                if self.mant < 1 << 30 || n == 0 || n >= 1 << 31 {
+                    return Self::ZERO;
+                }
+                // The count shifted up to 31 bits (exact): p in [2^60, 2^62).
+                let up = clz_u32(n) - 1;
+                let p = mul_i32_i32_i64(self.mant, shl_u32(n, up) as i32);
+                Self::counted_i32(p, self.shift as i16 + up as i16)
+            }
+            _ => self.mul_count(n),
         }
     }
 
@@ -369,6 +390,21 @@ impl<T: Scalar> Coef<T> {
         let shift = shift - drop as i16;
         if shift < 0 {
             Self::raw(32767, 0) // too large for the mantissa: the largest coefficient
+        } else if shift > 126 {
+            Self::ZERO
+        } else {
+            Self::raw(m as i32, shift as u32)
+        }
+    }
+
+    /// [`Coef::product`] of a product `p` in `[2^60, 2^62)` with its shift (of any sign, as
+    /// [`Coef::mul_count`] forms it), by [`Coef::rounded_product_i32`].
+    #[inline(always)]
+    fn counted_i32(p: i64, shift: i16) -> Self {
+        let (m, drop) = Self::rounded_product_i32(p);
+        let shift = shift - drop as i16;
+        if shift < 0 {
+            Self::raw(i32::MAX, 0) // too large for the mantissa: the largest coefficient
         } else if shift > 126 {
             Self::ZERO
         } else {
@@ -447,8 +483,25 @@ impl<T: Scalar> Coef<T> {
         if p < 1 << 60 {
             return Self::normalized(p, shift, bits);
         }
-        // p in [2^60, 2^62): round(p / 2^drop), p + 2^(drop−1) in halves, then its bits
-        // drop..drop+31 (below 2^31 + 1).
+        let (m, drop) = Self::rounded_product_i32(p);
+        let shift = shift - drop as i32;
+        // As `rounded`: too large saturates, below the smallest coefficient is zero.
+        if shift < 0 {
+            Self::raw(i32::MAX, 0)
+        } else if shift > 126 {
+            Self::ZERO
+        } else {
+            Self::raw(m as i32, shift as u32)
+        }
+    }
+
+    /// A product `p` in `[2^60, 2^62)` (of two positive normalized 32-bit-format mantissas)
+    /// rounded to a normalized mantissa, ties up, and the bits dropped: `round(p / 2^drop)`
+    /// as `p + 2^(drop−1)` in its two 32-bit halves (no 64-bit shift: a library call on AVR),
+    /// then its bits `drop..drop+31` (below `2^31 + 1`), with a rounding carry to `2^31`
+    /// folded in.
+    #[inline(always)]
+    fn rounded_product_i32(p: i64) -> (u32, Count) {
         let (hi, lo) = ((p >> 32) as u32, p as u32);
         let (m, drop) = if hi >= 1 << 29 {
             let (lo, carry) = lo.overflowing_add(1 << 30);
@@ -457,18 +510,10 @@ impl<T: Scalar> Coef<T> {
             let (lo, carry) = lo.overflowing_add(1 << 29);
             (((hi + carry as u32) << 2) | (lo >> 30), 30)
         };
-        let (m, shift) = if m == 1 << 31 {
-            (1 << 30, shift - drop - 1)
+        if m == 1 << 31 {
+            (1 << 30, drop + 1)
         } else {
-            (m, shift - drop)
-        };
-        // As `rounded`: too large saturates, below the smallest coefficient is zero.
-        if shift < 0 {
-            Self::raw(i32::MAX, 0)
-        } else if shift > 126 {
-            Self::ZERO
-        } else {
-            Self::raw(m as i32, shift as u32)
+            (m, drop)
         }
     }
 
@@ -557,58 +602,43 @@ impl<T: Scalar> Coef<T> {
 
     /// `min(self · dt, 1)`: the fraction of a time constant (`self` = 1/τ, per second) that
     /// one step `dt` covers, at most a whole step (`dt` may also be another step fraction,
-    /// dimensionless): `self.times(dt).min_one()`. Formed whenever the time step changes
-    /// (with a timer, every step): on AVR by a short path for two positive normalized
-    /// coefficients of a 16-bit format, the same bits in fewer cycles (on the Cortex-M0
-    /// that form measured a few cycles slower).
+    /// dimensionless): `self.times(dt).min_one()`, and zero when either factor is not
+    /// positive (a rate or a step that covers nothing). Formed whenever the time step
+    /// changes (with a timer, every step): on AVR and in the 32-bit formats by a short path
+    /// for two positive (normalized) coefficients, the same bits in fewer cycles (on the
+    /// Cortex-M0 that form measured a few cycles slower in the 16-bit formats).
     #[inline]
     pub fn step_fraction(self, dt: Self) -> Self {
-        if cfg!(target_arch = "avr") {
+        if !(self.is_positive() && dt.is_positive()) {
+            return Self::ZERO;
+        }
+        let short = match T::FORMAT {
+            Format::Fixed { bits, .. } => cfg!(target_arch = "avr") || bits > 16,
+            Format::F32 | Format::F64 => false,
+        };
+        if short {
             self.step_fraction_short(dt)
         } else {
             self.times(dt).min_one()
         }
     }
 
-    /// [`Coef::step_fraction`] with a short path for the common case, two positive
-    /// normalized coefficients of a 16-bit format ([`Coef::step_fraction_i16`]), and
-    /// otherwise [`Coef::step_fraction_general`].
+    /// [`Coef::step_fraction`] of two positive coefficients (every one the crate makes is
+    /// zero or normalized, so these are normalized): in fixed point the product of the two
+    /// mantissas rounded by constant shifts and the clamp to one a compare of shifts
+    /// ([`Coef::step_fraction_i16`], [`Coef::step_fraction_i32`]), with no general
+    /// normalization linked.
     #[cfg_attr(target_arch = "avr", inline(never))]
     #[cfg_attr(not(target_arch = "avr"), inline)]
     fn step_fraction_short(self, dt: Self) -> Self {
-        if let Format::Fixed { bits: ..=16, .. } = T::FORMAT {
-            if self.mant >= 1 << 14 && dt.mant >= 1 << 14 {
-                return Self::step_fraction_i16(
-                    self.mant as i16,
-                    self.shift,
-                    dt.mant as i16,
-                    dt.shift,
-                );
-            }
-        }
-        self.step_fraction_general(dt)
-    }
-
-    /// [`Coef::step_fraction`] for every format and coefficient: `times` then
-    /// [`Coef::min_one`]'s clamp, with a zero shortcut (a stage switched off). The clamp is
-    /// written out: through `min_one` (the same bits) the ATmega328P images measured 40 to
-    /// 54 B larger.
-    #[cfg_attr(target_arch = "avr", inline(never))]
-    #[cfg_attr(not(target_arch = "avr"), inline)]
-    fn step_fraction_general(self, dt: Self) -> Self {
         match T::FORMAT {
-            Format::F32 | Format::F64 => self.times(dt).min_one(),
-            Format::Fixed { bits, .. } => {
-                if self.mant == 0 || dt.mant == 0 {
-                    return Self::ZERO;
-                }
-                let c = self.times(dt);
-                if c.mant > 0 && c.shift < mant_bits(bits) {
-                    Self::ONE
-                } else {
-                    c
-                }
+            Format::Fixed { bits: ..=16, .. } => {
+                Self::step_fraction_i16(self.mant as i16, self.shift, dt.mant as i16, dt.shift)
             }
+            Format::Fixed { .. } => {
+                Self::step_fraction_i32(self.mant, self.shift, dt.mant, dt.shift)
+            }
+            Format::F32 | Format::F64 => self.times(dt).min_one(),
         }
     }
 
@@ -638,16 +668,35 @@ impl<T: Scalar> Coef<T> {
     fn step_fraction_i16(a: i16, a_shift: u32, b: i16, b_shift: u32) -> Self {
         let (m, drop) = Self::rounded_product_i16(mul_i16_i16_i32(a, b));
         // Each shift is at most 126: the sum fits a byte.
-        let s = a_shift as Count + b_shift as Count;
-        if s < drop + 15 {
-            // The product's shift is below 15 (or below 0, where `times` saturates): ≥ 1.
+        Self::clamped_fraction(m as i32, drop, a_shift as Count + b_shift as Count, 15)
+    }
+
+    /// The step fraction of a rounded product: its normalized mantissa `m` of `mb` bits,
+    /// the bits it dropped, `drop`, and the factors' shifts summed, `s`. One where the
+    /// product's shift `s − drop` is below `mb` (a value of at least one; below 0, where
+    /// `times` saturates, too), zero beyond 126.
+    #[inline(always)]
+    #[allow(clippy::unnecessary_cast)] // `Count` is a `u32` on the host, a byte on AVR
+    fn clamped_fraction(m: i32, drop: Count, s: Count, mb: Count) -> Self {
+        if s < drop + mb {
             return Self::ONE;
         }
         if s - drop > 126 {
             Self::ZERO
         } else {
-            Self::raw(m as i32, (s - drop) as u32)
+            Self::raw(m, (s - drop) as u32)
         }
+    }
+
+    /// [`Coef::step_fraction`] of two positive normalized coefficients of a 32-bit format
+    /// (mantissas in `[2^30, 2^31)`): the same bits as the general path, the product's
+    /// rounding by [`Coef::rounded_product_i32`] (constant shifts), the clamp to one a compare
+    /// of shifts.
+    #[inline(always)]
+    #[allow(clippy::unnecessary_cast)] // `Count` is a `u32` on the host, a byte on AVR
+    fn step_fraction_i32(a: i32, a_shift: u32, b: i32, b_shift: u32) -> Self {
+        let (m, drop) = Self::rounded_product_i32(mul_i32_i32_i64(a, b));
+        Self::clamped_fraction(m as i32, drop, a_shift as Count + b_shift as Count, 31)
     }
 
     /// The larger of two coefficients that are both ≥ 0.
@@ -1050,9 +1099,10 @@ mod tests {
         }
     }
 
-    /// The AVR form's short path (two positive normalized 16-bit mantissas) against the
-    /// general `times` and `min_one`: every shift pair around the clamp to one (a product's
-    /// shift of 14 or 15), the zero beyond 126 and the saturation below 0.
+    /// The AVR form's short paths (two positive normalized mantissas) against the general
+    /// `times` and `min_one`: every shift pair around the clamp to one (a product's shift of
+    /// 14 or 15 in a 16-bit format), the zero beyond 126 and the saturation below 0; in a
+    /// 32-bit format random pairs of the same shifts.
     #[test]
     fn step_fractions_match_the_general_form() {
         let shifts = [
@@ -1094,9 +1144,29 @@ mod tests {
                     let exact = m0 as i64 * m1 as i64;
                     let want = Coef::<I16F16>::normalized(exact, (s0 + s1) as i32, 32);
                     assert_eq!(a.times(b), want, "{m0} {s0} {m1} {s1}");
+                    // The AVR form's short path: the clamp to one at a product's shift of
+                    // 30 or 31, the zero beyond 126.
+                    let want = want.min_one();
+                    assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
                 }
             }
         }
+    }
+
+    /// A step fraction of coefficients as made (normalized or zero, of either sign): zero
+    /// unless both factors are positive, else `times` and `min_one`, by the short form too.
+    fn step_fraction_of<T: Scalar>(a: Coef<T>, b: Coef<T>) {
+        let want = if a.mant > 0 && b.mant > 0 {
+            assert_eq!(
+                a.step_fraction_short(b),
+                a.times(b).min_one(),
+                "{a:?} {b:?}"
+            );
+            a.times(b).min_one()
+        } else {
+            Coef::ZERO
+        };
+        assert_eq!(a.step_fraction(b), want, "{a:?} {b:?}");
     }
 
     #[test]
@@ -1116,9 +1186,10 @@ mod tests {
             let n = Coef::<I6F10>::normalized_i32(m0, s0 as i32);
             let at_least_one = n.to_f64() >= 1.0;
             assert_eq!(n.min_one(), if at_least_one { Coef::ONE } else { n });
-            // The AVR form (the host's `step_fraction` is the general form itself).
-            let want = a.times(b).min_one();
-            assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
+            step_fraction_of(
+                Coef::<I6F10>::normalized_i32(m0, s0 as i32),
+                Coef::normalized_i32(m1, s1 as i32),
+            );
             // 32-bit format.
             let (m0, m1) = ((r0 >> 16) as i32, (r1 >> 16) as i32);
             let (m0, m1) = (m0.max(-i32::MAX), m1.max(-i32::MAX));
@@ -1129,9 +1200,10 @@ mod tests {
             let n = Coef::<I16F16>::normalized(m0 as i64, s0 as i32, 32);
             let at_least_one = n.to_f64() >= 1.0;
             assert_eq!(n.min_one(), if at_least_one { Coef::ONE } else { n });
-            // The AVR form (the host's `step_fraction` is the general form itself).
-            let want = a.times(b).min_one();
-            assert_eq!(a.step_fraction_short(b), want, "{m0} {s0} {m1} {s1}");
+            step_fraction_of(
+                Coef::<I16F16>::normalized(m0 as i64, s0 as i32, 32),
+                Coef::normalized(m1 as i64, s1 as i32, 32),
+            );
         }
         // Normalized mantissas, where the short paths are taken; besides the general form,
         // the result is checked against the exact product: a normalized mantissa within half
@@ -1196,6 +1268,7 @@ mod tests {
             // Both forms (the host's `mul_count` is the general one).
             assert_eq!(c.mul_count_as(n, false), want, "{n} {c:?}");
             assert_eq!(c.mul_count_as(n, true), want, "{n} {c:?}");
+            assert_eq!(c.mul_ticks(n), want, "{n} {c:?}");
         }
         // Tick counts in a 32-bit format: the exact product, normalized (every count
         // length, the extremes, mantissas of both signs, normalized or not).
@@ -1220,7 +1293,13 @@ mod tests {
             } as u32;
             let c = Coef::<I16F16>::raw(mant, shift);
             let want = Coef::<I16F16>::normalized(n as i64 * mant as i64, shift as i32, 32);
-            assert_eq!(c.mul_count(n), want, "{n} {c:?}");
+            // Both forms (the host's `mul_count` is the general one).
+            assert_eq!(c.mul_count_as(n, false), want, "{n} {c:?}");
+            // A clock's form: the same within its limits (a positive period, 1 to 2^31 − 1
+            // ticks), zero outside them.
+            let clock_ok = mant >= 1 << 30 && n != 0 && n < 1 << 31;
+            let want = if clock_ok { want } else { Coef::ZERO };
+            assert_eq!(c.mul_ticks(n), want, "{n} {c:?}");
         }
         for shift in [0, 1, 15, 16, 17, 31, 32, 33, 40, 62] {
             for m in [1, 2, 3, 1 << 14, (1 << 15) - 1, 1 << 30, i32::MAX] {
