@@ -602,14 +602,17 @@ impl<T: Scalar> Coef<T> {
 
     /// `min(self · dt, 1)`: the fraction of a time constant (`self` = 1/τ, per second) that
     /// one step `dt` covers, at most a whole step (`dt` may also be another step fraction,
-    /// dimensionless): `self.times(dt).min_one()`, and zero when either factor is not
-    /// positive (a rate or a step that covers nothing). Formed whenever the time step
+    /// dimensionless): `self.times(dt).min_one()`, and zero when either factor is zero or
+    /// negative (a rate or a step that covers nothing). Formed whenever the time step
     /// changes (with a timer, every step): on AVR and in the 32-bit formats by a short path
     /// for two positive (normalized) coefficients, the same bits in fewer cycles (on the
     /// Cortex-M0 that form measured a few cycles slower in the 16-bit formats).
     #[inline]
     pub fn step_fraction(self, dt: Self) -> Self {
-        if !(self.is_positive() && dt.is_positive()) {
+        // The sign test on the stored word: the mantissa, or a float's (high) bits, whose
+        // sign bit is the value's (an f64 below 2^−1022 counts as zero here), with no
+        // floating-point compare linked.
+        if !(self.mant > 0 && dt.mant > 0) {
             return Self::ZERO;
         }
         let short = match T::FORMAT {
@@ -1167,6 +1170,28 @@ mod tests {
             Coef::ZERO
         };
         assert_eq!(a.step_fraction(b), want, "{a:?} {b:?}");
+    }
+
+    /// Floating point: the product clamped to one, zero for a zero or negative factor.
+    #[test]
+    fn float_step_fractions() {
+        fn check<T: Scalar>() {
+            let c = |x: f64| Coef::<T>::from_f64(x).unwrap();
+            let f = |a: f64, b: f64| c(a).step_fraction(c(b)).to_f64();
+            assert!((f(2.0, 0.01) - 0.02).abs() < 1e-7);
+            assert_eq!(f(300.0, 0.01), 1.0);
+            for (a, b) in [
+                (0.0, 0.01),
+                (2.0, 0.0),
+                (-2.0, 0.01),
+                (2.0, -0.01),
+                (-2.0, -0.01),
+            ] {
+                assert_eq!(f(a, b), 0.0, "{a} {b}");
+            }
+        }
+        check::<f32>();
+        check::<f64>();
     }
 
     #[test]
