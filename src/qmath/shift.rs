@@ -201,6 +201,15 @@ const NO_CLZ: bool = cfg!(any(
     all(target_arch = "arm", not(target_has_atomic = "32"))
 ));
 
+/// The Cortex-M0 (ARMv6-M), which lacks CLZ but multiplies 32 × 32 → 32 in one cycle:
+/// there [`clz_u32`] is a de Bruijn multiply and a 32-byte table in straight-line code (the
+/// 32-bit formats' estimator steps measured 1–2 % faster, a timer's count 26 cycles), while
+/// [`clz_u16`] keeps the search (with the multiply the 16-bit formats' rotation and
+/// recommended steps measured up to 1 % slower, the article's 1 % faster). AVR (no such
+/// multiply) and RV32IMC (whose instruction counts, the harness's measure there, moved
+/// by under 1 % either way) keep the search.
+const FAST_MUL_NO_CLZ: bool = cfg!(all(target_arch = "arm", not(target_has_atomic = "32")));
+
 /// Leading zeros of `x` (16 for 0).
 #[inline(always)]
 pub(crate) fn clz_u16(x: u16) -> u32 {
@@ -214,11 +223,36 @@ pub(crate) fn clz_u16(x: u16) -> u32 {
 /// Leading zeros of `x` (32 for 0).
 #[inline(always)]
 pub(crate) fn clz_u32(x: u32) -> u32 {
-    if NO_CLZ {
+    if FAST_MUL_NO_CLZ {
+        clz_u32_de_bruijn(x)
+    } else if NO_CLZ {
         clz_u32_search(x)
     } else {
         x.leading_zeros()
     }
+}
+
+/// [`clz_u32`] without a CLZ instruction: every bit below the top one set (so `x` becomes
+/// `2^(len) − 1`), then the de Bruijn multiply maps each of the 32 such values to its own
+/// top five bits, which index the bit length (Leiserson, Prokop and Randall, "Using de
+/// Bruijn sequences to index a 1 in a computer word", 1998).
+#[inline(always)]
+fn clz_u32_de_bruijn(x: u32) -> u32 {
+    /// The top set bit's index of `v = 2^(k+1) − 1`, at `(v · 0x07C4ACDD) >> 27`.
+    const TOP_BIT: [u8; 32] = [
+        0, 9, 1, 10, 13, 21, 2, 29, 11, 14, 16, 18, 22, 25, 3, 30, 8, 12, 20, 28, 15, 17, 24, 7,
+        19, 27, 23, 6, 26, 5, 4, 31,
+    ];
+    if x == 0 {
+        return 32;
+    }
+    let mut v = x;
+    v |= v >> 1;
+    v |= v >> 2;
+    v |= v >> 4;
+    v |= v >> 8;
+    v |= v >> 16;
+    31 - TOP_BIT[(v.wrapping_mul(0x07C4_ACDD) >> 27) as usize] as u32
 }
 
 /// [`clz_u16`] for a value whose top set bit usually lies in bits `lo..lo + 4` (a vector of
@@ -302,6 +336,7 @@ mod tests {
     fn clz_is_leading_zeros() {
         for x in 0..=u16::MAX {
             assert_eq!(clz_u16_search(x), x.leading_zeros());
+            assert_eq!(clz_u32_de_bruijn(x as u32), (x as u32).leading_zeros());
             assert_eq!(clz_u16(x), x.leading_zeros());
             for lo in [0, 6, 8, 11, 12, 15, 16, 20] {
                 assert_eq!(clz_u16_near(x, lo), x.leading_zeros());
@@ -309,6 +344,8 @@ mod tests {
             for hi in [0u32, 1, 0x80, 0x8000, 0xFFFF] {
                 let w = (hi << 16) | x as u32;
                 assert_eq!(clz_u32_search(w), w.leading_zeros());
+                assert_eq!(clz_u32_de_bruijn(w), w.leading_zeros());
+                assert_eq!(clz_u32_de_bruijn(!w), (!w).leading_zeros());
                 assert_eq!(clz_u32(w), w.leading_zeros());
             }
         }
