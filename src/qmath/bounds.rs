@@ -114,7 +114,7 @@ pub const RSQRT_I4F12: ErrorBound = ErrorBound {
 };
 /// `rsqrt_i16`, I6F10, `x` in [0.25, 2].
 pub const RSQRT_I6F10: ErrorBound = ErrorBound {
-    max_lsb: 0.53,
+    max_lsb: 0.52,
     rms_lsb: 0.3,
 };
 /// `atan2_i32`, every `frac` in 16..=29 (lighter sweep).
@@ -150,7 +150,7 @@ pub const RSQRT_I32_HOT_ANY_FRAC: ErrorBound = ErrorBound {
 };
 /// `rsqrt_i16`, every `frac` in 8..=13, all `x > 0`.
 pub const RSQRT_I16_ALL_X: ErrorBound = ErrorBound {
-    max_lsb: 1.04,
+    max_lsb: 0.96,
     rms_lsb: 0.31,
 };
 /// `rsqrt_i16`, every `frac` in 8..=13, `x` in [0.25, 2].

@@ -12,6 +12,37 @@ const RSQRT_SEED_Q16: [u16; 24] = [
     39979, 39081, 38240, 37451, 36709, 36010, 35349, 34723, 34129, 33565, 33028,
 ];
 
+/// The 16-bit roots' seed, a line on each interval `[k/8, (k+1)/8)` of `m`, k = 8..=31:
+/// `[a, d]` in Q16, `1/sqrt(m) ≈ a − d·(m − k/8)·8`: the line parallel to the chord of
+/// `1/sqrt` there, lowered by half its largest gap to the curve (the minimax line of a
+/// convex function; relative error below 2^−10.5, the tests recompute the table).
+const RSQRT_LINE_Q16: [[u16; 2]; 24] = [
+    [65495, 3748],
+    [61757, 3171],
+    [58593, 2728],
+    [55870, 2379],
+    [53494, 2099],
+    [51398, 1870],
+    [49530, 1680],
+    [47852, 1520],
+    [46333, 1384],
+    [44951, 1267],
+    [43685, 1165],
+    [42520, 1077],
+    [41444, 999],
+    [40446, 930],
+    [39516, 869],
+    [38648, 814],
+    [37834, 764],
+    [37070, 720],
+    [36350, 680],
+    [35671, 643],
+    [35028, 609],
+    [34419, 579],
+    [33841, 550],
+    [33291, 524],
+];
+
 // x = M * 2^-s with M in [2^30, 2^32) read as m = M 2^-30 in [1, 4), the shift s chosen with
 // the parity that makes the exponent even; then 1/sqrt(m) in (0.5, 1] by Newton
 // y' = y + y (1 - m y^2) / 2 from a seed accurate to 2^-5.1: one step in 16-bit precision
@@ -42,6 +73,21 @@ fn rsqrt_seed(m16: u32) -> u32 {
     let k = ((m16 >> 11) as usize).saturating_sub(8);
     let k = if k > 23 { 23 } else { k };
     RSQRT_SEED_Q16[k] as u32
+}
+
+/// The line seed: `m` in Q14 (`[2^14, 2^16)`), Q16 (< 2^16), within 2^−10.5 of
+/// `1/sqrt(m)`: one Newton step in 16-bit precision then reaches the arithmetic's floor,
+/// where the table seed takes two (the same error bounds; one product and a subtraction
+/// in place of a step's three products).
+#[inline(always)]
+fn rsqrt_seed_line(m16: u32) -> u32 {
+    let k = ((m16 >> 11) as usize).saturating_sub(8);
+    let k = if k > 23 { 23 } else { k };
+    let [a, d] = RSQRT_LINE_Q16[k];
+    // m's offset in its interval, in Q14 (< 2^11; 0 for an `m` below the table).
+    let offset = m16.saturating_sub((k as u32 + 8) << 11) & 0x7FF;
+    // d·offset < 2^12·2^11: the drop, rounded, at most d ≤ a.
+    a as u32 - ((mul_u16_u16_u32(d, offset as u16) + (1 << 10)) >> 11)
 }
 
 /// `1/sqrt(m)` in Q31 (< 2^31) for `m = M 2^-30` in `[1, 4)` (`M` in `[2^30, 2^32)`, or
@@ -191,8 +237,8 @@ fn rsqrt_i32_near_one_imp<const FRAC: u32>(x: i32) -> i32 {
 
 /// 16-bit [`rsqrt_i32`]: `1 / sqrt(x)` saturating at `i16::MAX`, `x <= 0 -> i16::MAX`.
 ///
-/// `frac`: 8..=13, clamped otherwise. Two Newton steps in 16-bit precision from the same seed
-/// table; `u32` arithmetic only. Error: I4F12 [`bounds::RSQRT_I4F12`] on [0.25, 2], and over
+/// `frac`: 8..=13, clamped otherwise. One Newton step in 16-bit precision from a line seed
+/// (a second table); `u32` arithmetic only. Error: I4F12 [`bounds::RSQRT_I4F12`] on [0.25, 2], and over
 /// all 32 767 positive inputs as given in `docs/TRIG.md`.
 #[inline(always)]
 pub fn rsqrt_i16(x: i16, frac: u32) -> i16 {
@@ -210,8 +256,7 @@ fn rsqrt_i16_imp<const FRAC: u32>(x: i16) -> i16 {
     let lz = crate::qmath::shift::clz_u16_near(xu, FRAC.saturating_sub(2));
     let s = if (lz ^ frac) & 1 == 0 { lz } else { lz - 1 };
     let m = ((xu << s) as u32) & 0xFFFF; // [2^14, 2^16), m = M 2^-14 in [1, 4)
-    let y = rsqrt_newton16(m, rsqrt_seed(m));
-    let y = rsqrt_newton16(m, y); // Q16, < 2^16
+    let y = rsqrt_newton16(m, rsqrt_seed_line(m)); // Q16, < 2^16
 
     // value = m 2^(14 - s - frac); result = y 2^-16 2^-(14-s-frac)/2 2^frac = y 2^-sh.
     let sh = 23 - ((s + 3 * frac) / 2) as i32;
@@ -262,8 +307,7 @@ fn rsqrt_i16_near_one_imp<const FRAC: u32>(x: i16) -> i16 {
     // m = x·2^s in [2^14, 2^16): the two cases differ by two bits only (one shared path).
     let m = (xu << (14 - FRAC)) as u32;
     let m = if low { m << 2 } else { m };
-    let y = rsqrt_newton16(m, rsqrt_seed(m));
-    let y = rsqrt_newton16(m, y); // Q16, < 2^16
+    let y = rsqrt_newton16(m, rsqrt_seed_line(m)); // Q16, < 2^16
 
     // y >> (sh − 1), as a u16 (y < 2^16), then rounded by the last bit.
     let y = (y as u16) >> (14 - FRAC);
@@ -273,6 +317,32 @@ fn rsqrt_i16_near_one_imp<const FRAC: u32>(x: i16) -> i16 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The line seed's table is the minimax line of each interval, rounded, and the seed is
+    /// within 2^−10.5 of `1/sqrt(m)` for every `m` in Q14.
+    #[test]
+    fn line_seed_table_and_error() {
+        for (k, &[a, d]) in RSQRT_LINE_Q16.iter().enumerate() {
+            let (lo, hi) = ((k + 8) as f64 / 8.0, (k + 9) as f64 / 8.0);
+            let (f_lo, f_hi) = (1.0 / lo.sqrt(), 1.0 / hi.sqrt());
+            let slope = (f_hi - f_lo) / (hi - lo);
+            // Where the curve's slope is the chord's: there the gap is largest.
+            let x = (-2.0 * slope).powf(-2.0 / 3.0);
+            let gap = f_lo + slope * (x - lo) - 1.0 / x.sqrt();
+            assert_eq!(
+                a as f64,
+                ((f_lo - gap / 2.0) * 65536.0).round(),
+                "a, k = {k}"
+            );
+            assert_eq!(d as f64, ((f_lo - f_hi) * 65536.0).round(), "d, k = {k}");
+        }
+        let mut worst = 0.0f64;
+        for m in 1u32 << 14..1 << 16 {
+            let exact = 1.0 / (m as f64 / 16384.0).sqrt();
+            worst = worst.max((rsqrt_seed_line(m) as f64 / 65536.0 - exact).abs() / exact);
+        }
+        assert!(worst < 2f64.powf(-10.5), "{}", worst.log2());
+    }
 
     /// The near-one form gives `rsqrt_i16`'s bits on its whole range, for every `frac`, and
     /// clamps every other `i16` into it.
