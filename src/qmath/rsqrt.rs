@@ -1,4 +1,5 @@
-//! `rsqrt`: normalisation by leading zeros, 24-entry seed table, Newton, no division.
+//! `rsqrt`: normalisation by leading zeros, a 24-entry seed (a constant per interval for the
+//! 32-bit roots, a line for the 16-bit ones), Newton, no division.
 
 #[cfg(doc)]
 use super::bounds; // the error bounds the documentation links to
@@ -46,8 +47,9 @@ const RSQRT_LINE_Q16: [[u16; 2]; 24] = [
 // x = M * 2^-s with M in [2^30, 2^32) read as m = M 2^-30 in [1, 4), the shift s chosen with
 // the parity that makes the exponent even; then 1/sqrt(m) in (0.5, 1] by Newton
 // y' = y + y (1 - m y^2) / 2 from a seed accurate to 2^-5.1: one step in 16-bit precision
-// (2^-9.6), two in 32-bit (2^-18.6, then the arithmetic floor of about 2^-30). Newton from
-// a seed approaches from below; y is additionally capped below 1.0 so every product fits.
+// (2^-9.6), two in 32-bit (2^-18.6, then the arithmetic floor of about 2^-30). The 16-bit
+// roots start from the line seed (2^-10.5), from which one 16-bit step reaches that
+// arithmetic's floor. y is capped below 1.0 so every product fits.
 
 /// One Newton step in 16-bit precision (values in `u32`): `m` in Q14 (`[2^14, 2^16)`),
 /// `y` in Q16 (< 2^16). Products: y^2 < 2^32, m * p < 2^32, y * |e| < 2^16 * 2^14.
