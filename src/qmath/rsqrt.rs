@@ -69,12 +69,21 @@ fn rsqrt_newton16(m: u32, y: u32) -> u32 {
     }
 }
 
-/// Seed: `m` in Q14 (`[2^14, 2^16)`), index floor(8 m) - 8 in 0..24.
+/// Seed: `m` in Q14 (`[2^14, 2^16)`), the constant of its [`seed_interval`].
 #[inline(always)]
 fn rsqrt_seed(m16: u32) -> u32 {
+    RSQRT_SEED_Q16[seed_interval(m16)] as u32
+}
+
+/// The seed tables' interval of `m` in Q14: floor(8 m) − 8, clamped to 0..24.
+#[inline(always)]
+fn seed_interval(m16: u32) -> usize {
     let k = ((m16 >> 11) as usize).saturating_sub(8);
-    let k = if k > 23 { 23 } else { k };
-    RSQRT_SEED_Q16[k] as u32
+    if k > 23 {
+        23
+    } else {
+        k
+    }
 }
 
 /// The line seed: `m` in Q14 (`[2^14, 2^16)`), Q16 (< 2^16), within 2^−10.5 of
@@ -83,8 +92,7 @@ fn rsqrt_seed(m16: u32) -> u32 {
 /// in place of a step's three products).
 #[inline(always)]
 fn rsqrt_seed_line(m16: u32) -> u32 {
-    let k = ((m16 >> 11) as usize).saturating_sub(8);
-    let k = if k > 23 { 23 } else { k };
+    let k = seed_interval(m16);
     let [a, d] = RSQRT_LINE_Q16[k];
     // m's offset in its interval, in Q14 (< 2^11; 0 for an `m` below the table).
     let offset = m16.saturating_sub((k as u32 + 8) << 11) & 0x7FF;

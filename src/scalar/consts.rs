@@ -397,8 +397,9 @@ impl<T: Scalar> Coef<T> {
         }
     }
 
-    /// [`Coef::product`] of a product `p` in `[2^60, 2^62)` with its shift (of any sign, as
-    /// [`Coef::mul_count`] forms it), by [`Coef::rounded_product_i32`].
+    /// A product `p` in `[2^60, 2^62)` with its shift (of any sign, as [`Coef::product`]
+    /// and [`Coef::mul_ticks`] form it), rounded by [`Coef::rounded_product_i32`]; as
+    /// `rounded`, too large saturates and below the smallest coefficient is zero.
     #[inline(always)]
     fn counted_i32(p: i64, shift: i16) -> Self {
         let (m, drop) = Self::rounded_product_i32(p);
@@ -483,16 +484,8 @@ impl<T: Scalar> Coef<T> {
         if p < 1 << 60 {
             return Self::normalized(p, shift, bits);
         }
-        let (m, drop) = Self::rounded_product_i32(p);
-        let shift = shift - drop as i32;
-        // As `rounded`: too large saturates, below the smallest coefficient is zero.
-        if shift < 0 {
-            Self::raw(i32::MAX, 0)
-        } else if shift > 126 {
-            Self::ZERO
-        } else {
-            Self::raw(m as i32, shift as u32)
-        }
+        // |shift| is at most a few hundred (two shifts of at most 126 and a count's).
+        Self::counted_i32(p, shift as i16)
     }
 
     /// A product `p` in `[2^60, 2^62)` (of two positive normalized 32-bit-format mantissas)
