@@ -189,10 +189,19 @@ pub fn mul_q_i16(a: i16, b: i16, frac: u32) -> i16 {
     sat_i16(r)
 }
 
+/// Marks the branch that calls it as rarely taken (what `core::hint::cold_path` does from
+/// Rust 1.95, beyond this crate's minimum version): a call of a cold function.
+#[cold]
+#[inline(always)]
+fn cold_path() {}
+
 /// `fn $name(x: $wide) -> $narrow`: `x` clamped to the narrow type, tested as one
 /// comparison, whether `x` is its low half sign-extended. On AVR that is two (or four)
 /// byte compares against the extended sign, where two range tests compared four (eight)
-/// bytes each and the compiler kept both results as bytes.
+/// bytes each and the compiler kept both results as bytes. On the Cortex-M0 the clamp is
+/// marked a cold path: otherwise LLVM turns the test back into two range clamps (two
+/// literal loads and a taken branch each), where the common path is now a sign extension,
+/// a compare and a branch not taken.
 macro_rules! sat_by_sign_extension {
     ($(#[$doc:meta])* $name:ident, $wide:ty, $narrow:ty) => {
         $(#[$doc])*
@@ -201,18 +210,22 @@ macro_rules! sat_by_sign_extension {
             let lo = x as $narrow;
             if lo as $wide == x {
                 lo
-            } else if x < 0 {
-                <$narrow>::MIN
             } else {
-                <$narrow>::MAX
+                if cfg!(target_arch = "arm") {
+                    cold_path();
+                }
+                if x < 0 {
+                    <$narrow>::MIN
+                } else {
+                    <$narrow>::MAX
+                }
             }
         }
     };
 }
 
 sat_by_sign_extension!(
-    /// `x` clamped to `[i16::MIN, i16::MAX]` (on the Cortex-M0 the same cycles, within a
-    /// few, as two range tests).
+    /// `x` clamped to `[i16::MIN, i16::MAX]`.
     sat_i16,
     i32,
     i16
