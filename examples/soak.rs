@@ -221,20 +221,20 @@ fn check_output<T: Scalar>(
         ));
     }
     let accel_bad = T::normalize3(accel).is_none();
-    if out.accel_rejected != accel_bad {
+    if out.accel_rejected() != accel_bad {
         return Err(format!(
             "accel_rejected = {} for {accel:?}",
-            out.accel_rejected
+            out.accel_rejected()
         ));
     }
     let gyro_bad = !gyro.iter().all(|g| g.is_finite());
-    if out.gyro_rejected != gyro_bad {
+    if out.gyro_rejected() != gyro_bad {
         return Err(format!(
             "gyro_rejected = {} for {gyro:?}",
-            out.gyro_rejected
+            out.gyro_rejected()
         ));
     }
-    if was_init && !out.initialized {
+    if was_init && !out.initialized() {
         return Err("initialized fell".into());
     }
     Ok(())

@@ -16,7 +16,7 @@
 //! let dt = TimeStep::from_hz(50)?;
 //! est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], dt);
 //! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.1), q(0.0), q(0.0)], dt); // rad/s
-//! assert!(out.rest[1] > 0 && !out.fallback);
+//! assert!(out.rest[1] > 0 && !out.fallback());
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 

@@ -8,7 +8,7 @@
 //!
 //! let mut est = Config::ROTATION.build::<f64>()?; // a DynEstimator
 //! let out = est.update([0.0, 0.0, 1.0], [0.0; 3], TimeStep::from_hz(100)?);
-//! assert!(out.initialized);
+//! assert!(out.initialized());
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 

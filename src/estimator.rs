@@ -23,7 +23,7 @@
 //! let mut est = EST;
 //! let q = I6F10::from_num;
 //! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], DT);
-//! assert!(out.initialized);
+//! assert!(out.initialized());
 //! ```
 //!
 //! Symbols follow the article (`Rest`, `Racc`, `Rgyro`, `wGyro`), see `docs/ALGORITHM.md`.
@@ -137,8 +137,10 @@ pub trait Mode<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     ) -> bool;
 }
 
-/// What one update produced.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What one update produced: `Rest(n)`, `|Racc|` and the step's flags, read by the methods
+/// below. The flags are the bits of one word: an update writes it once, where eleven
+/// `bool` fields were eleven byte stores (on AVR the constant ones a `memset` call).
+#[derive(Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct Output<T> {
     /// `Rest(n)`: the estimated direction of "up" in the sensor frame, a unit
@@ -147,46 +149,137 @@ pub struct Output<T> {
     pub rest: [T; 3],
     /// `|Racc|`, g (zero when the accelerometer sample was rejected).
     pub accel_norm: T,
+    /// The flags, one bit each (the constants below).
+    flags: u16,
+}
+
+/// [`Output::fallback`]'s bit.
+const FALLBACK: u16 = 1 << 0;
+/// [`Output::accel_rejected`]'s bit.
+const ACCEL_REJECTED: u16 = 1 << 1;
+/// [`Output::accel_gated`]'s bit.
+const ACCEL_GATED: u16 = 1 << 2;
+/// [`Output::gyro_rejected`]'s bit.
+const GYRO_REJECTED: u16 = 1 << 3;
+/// [`Output::initialized`]'s bit.
+const INITIALIZED: u16 = 1 << 4;
+/// [`Output::recovered`]'s bit.
+const RECOVERED: u16 = 1 << 5;
+/// [`Output::accel_over_range`]'s bit.
+const ACCEL_OVER_RANGE: u16 = 1 << 6;
+/// [`Output::gyro_over_range`]'s bit.
+const GYRO_OVER_RANGE: u16 = 1 << 7;
+/// [`Output::bias_calibrated`]'s bit.
+const BIAS_CALIBRATED: u16 = 1 << 8;
+/// [`Output::accel_recovering`]'s bit.
+const ACCEL_RECOVERING: u16 = 1 << 9;
+/// [`Output::at_rest`]'s bit.
+const AT_REST: u16 = 1 << 10;
+
+/// `bit` when `on`, else 0.
+#[inline(always)]
+const fn flag(on: bool, bit: u16) -> u16 {
+    if on {
+        bit
+    } else {
+        0
+    }
+}
+
+impl<T> Output<T> {
     /// The Rz ≈ 0 fallback was taken: `Rgyro = Rest(n−1)`.
-    pub fallback: bool,
+    #[inline]
+    pub const fn fallback(&self) -> bool {
+        self.flags & FALLBACK != 0
+    }
     /// The accelerometer sample was zero, NaN or infinite and was not used
     /// (this step used the gyro alone; before initialization, nothing changed).
-    pub accel_rejected: bool,
+    #[inline]
+    pub const fn accel_rejected(&self) -> bool {
+        self.flags & ACCEL_REJECTED != 0
+    }
     /// The accelerometer sample was valid but gated out by the gate stage (`||Racc| − 1|`
     /// above the gate, a disagreement with the gyro, or over range): this step used the
     /// gyro alone.
-    pub accel_gated: bool,
+    #[inline]
+    pub const fn accel_gated(&self) -> bool {
+        self.flags & ACCEL_GATED != 0
+    }
     /// A gyro rate was NaN or infinite; `Rgyro = Rest(n−1)` was used instead.
-    pub gyro_rejected: bool,
+    #[inline]
+    pub const fn gyro_rejected(&self) -> bool {
+        self.flags & GYRO_REJECTED != 0
+    }
     /// The state holds an estimate (a valid accelerometer sample has been seen).
-    pub initialized: bool,
+    #[inline]
+    pub const fn initialized(&self) -> bool {
+        self.flags & INITIALIZED != 0
+    }
     /// The accelerometer had disagreed with `Rest` by more than [`RECOVERY_ANGLE_DEG`]
     /// for [`RECOVERY_S`] of usable samples: `Rest` (and the low-pass) were set to the
     /// sample (a state the weighted average cannot leave, such as the antipode, cannot last).
-    pub recovered: bool,
+    #[inline]
+    pub const fn recovered(&self) -> bool {
+        self.flags & RECOVERED != 0
+    }
     /// An accelerometer component reached the full scale of a range stage
     /// ([`RangeCheck`](crate::stages::RangeCheck)): the reading is clipped, and the sample
     /// was not used. Always `false` without a range stage.
-    pub accel_over_range: bool,
+    #[inline]
+    pub const fn accel_over_range(&self) -> bool {
+        self.flags & ACCEL_OVER_RANGE != 0
+    }
     /// A gyro component reached the full scale of a range stage (or the largest value the
     /// numeric type holds): the rate is clipped, and `Rest` turned by less than the sensor
     /// did. Always `false` without a range stage.
-    pub gyro_over_range: bool,
+    #[inline]
+    pub const fn gyro_over_range(&self) -> bool {
+        self.flags & GYRO_OVER_RANGE != 0
+    }
     /// The bias stage has calibrated the gyro bias (its own rule: see
     /// [`BiasEstimator`](crate::BiasEstimator), [`BiasTracker`](crate::stages::BiasTracker)).
     /// Always `false` without a bias stage: the rates are used as given.
-    pub bias_calibrated: bool,
+    #[inline]
+    pub const fn bias_calibrated(&self) -> bool {
+        self.flags & BIAS_CALIBRATED != 0
+    }
     /// The acceleration gate is in recovery ([`AccelRejection`](crate::stages::AccelRejection)):
     /// it had rejected the accelerometer for its recovery period, and now lets every sample in
     /// until they agree with the gyro again.
-    pub accel_recovering: bool,
+    #[inline]
+    pub const fn accel_recovering(&self) -> bool {
+        self.flags & ACCEL_RECOVERING != 0
+    }
     /// The bias stage's rest detector held and its tilt time constant at rest applied
     /// ([`GyroBias::tilt_tau_at_rest_s`](crate::GyroBias::tilt_tau_at_rest_s),
     /// [`BiasTracking::tilt_tau_at_rest_s`](crate::stages::BiasTracking::tilt_tau_at_rest_s)):
     /// the estimate was not turned by the gyro (`Rgyro = Rest(n−1)`), the accelerometer's
     /// weight was raised, its low-pass bypassed and the gates let the sample in. Always
     /// `false` without a bias stage.
-    pub at_rest: bool,
+    #[inline]
+    pub const fn at_rest(&self) -> bool {
+        self.flags & AT_REST != 0
+    }
+}
+
+impl<T: core::fmt::Debug> core::fmt::Debug for Output<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Output")
+            .field("rest", &self.rest)
+            .field("accel_norm", &self.accel_norm)
+            .field("fallback", &self.fallback())
+            .field("accel_rejected", &self.accel_rejected())
+            .field("accel_gated", &self.accel_gated())
+            .field("gyro_rejected", &self.gyro_rejected())
+            .field("initialized", &self.initialized())
+            .field("recovered", &self.recovered())
+            .field("accel_over_range", &self.accel_over_range())
+            .field("gyro_over_range", &self.gyro_over_range())
+            .field("bias_calibrated", &self.bias_calibrated())
+            .field("accel_recovering", &self.accel_recovering())
+            .field("at_rest", &self.at_rest())
+            .finish()
+    }
 }
 
 /// The disagreement between the accelerometer's vote and `Rest` beyond which the recovery
@@ -362,25 +455,21 @@ where
         let acc = T::normalize3(accel);
         let [gx, gy, gz] = gyro;
         let gyro_ok = gx.is_finite() && gy.is_finite() && gz.is_finite();
+        let [accel_over, gyro_over] = self.gate.over_range(accel, gyro);
+        // Built here and completed as the step goes (the flags word in memory, not held in
+        // registers through the step).
         let mut out = Output {
             rest: copy3(&self.rest),
             accel_norm: match acc {
                 Some((_, n)) => n,
                 None => T::ZERO,
             },
-            fallback: false,
-            accel_rejected: acc.is_none(),
-            accel_gated: false,
-            gyro_rejected: !gyro_ok,
-            initialized: self.initialized,
-            recovered: false,
-            accel_over_range: false,
-            gyro_over_range: false,
-            bias_calibrated: false,
-            accel_recovering: false,
-            at_rest: false,
+            flags: flag(acc.is_none(), ACCEL_REJECTED)
+                | flag(!gyro_ok, GYRO_REJECTED)
+                | flag(accel_over, ACCEL_OVER_RANGE)
+                | flag(gyro_over, GYRO_OVER_RANGE)
+                | flag(self.initialized, INITIALIZED),
         };
-        [out.accel_over_range, out.gyro_over_range] = self.gate.over_range(accel, gyro);
         self.retime(dt);
         let gyro = if gyro_ok {
             self.bias
@@ -388,14 +477,14 @@ where
         } else {
             gyro
         };
-        out.bias_calibrated = self.bias.calibrated();
+        out.flags |= flag(self.bias.calibrated(), BIAS_CALIBRATED);
         // At rest (the bias stage's detector), the step's accelerometer weight.
         let rest_w = if gyro_ok {
             self.bias.rest_weight()
         } else {
             None
         };
-        out.at_rest = rest_w.is_some();
+        out.flags |= flag(rest_w.is_some(), AT_REST);
 
         if !self.initialized {
             if let Some((unit, _)) = acc {
@@ -404,7 +493,7 @@ where
                     self.integration.reset(gyro);
                 }
                 out.rest = unit;
-                out.initialized = true;
+                out.flags |= INITIALIZED;
             }
             return out;
         }
@@ -426,12 +515,12 @@ where
                     k: &self.k,
                     at_rest: rest_w.is_some(),
                 });
-                out.accel_recovering = v.recovering;
+                out.flags |= flag(v.recovering, ACCEL_RECOVERING);
                 v.rejected
             }
             None => false,
         };
-        out.accel_gated = gated;
+        out.flags |= flag(gated, ACCEL_GATED);
         let usable = acc.is_some() && !gated;
         // At rest the gyro reads its bias error and noise: the estimate is not turned
         // (`Rgyro = Rest(n−1)`, with its guard bits).
@@ -464,8 +553,8 @@ where
                 if self.disagree_q16 >= RECOVERY_S << 16 {
                     self.disagree_q16 = 0;
                     self.set_rest(unit, accel);
-                    out.recovered = true;
                     out.rest = unit;
+                    out.flags |= RECOVERED;
                     return out;
                 }
             } else {
@@ -480,9 +569,11 @@ where
             }
             None => &self.k,
         };
-        out.fallback = self
-            .mode
-            .step(&mut self.rest, rates, turn.as_ref(), vote, k);
+        out.flags |= flag(
+            self.mode
+                .step(&mut self.rest, rates, turn.as_ref(), vote, k),
+            FALLBACK,
+        );
         if let Some(v) = vote {
             self.bias.feedback(self.rest, v, &self.k);
         }
@@ -788,4 +879,77 @@ pub(crate) fn with_sign<T: Scalar>(magnitude: T, sign_of: T) -> T {
 /// `acos(c)` for `c` in `[−1, 1]`, radians, as `atan2(√(1 − c²), c)`.
 pub fn acos<T: Scalar>(c: T) -> T {
     T::atan2(T::ONE.sub_s(c.mul_s(c)).sqrt(), c)
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::format;
+
+    /// Each flag method reads its own bit, and only it; `Debug` names every flag.
+    #[test]
+    fn output_flags_are_distinct_bits() {
+        let read = |o: &Output<f32>| {
+            [
+                o.fallback(),
+                o.accel_rejected(),
+                o.accel_gated(),
+                o.gyro_rejected(),
+                o.initialized(),
+                o.recovered(),
+                o.accel_over_range(),
+                o.gyro_over_range(),
+                o.bias_calibrated(),
+                o.accel_recovering(),
+                o.at_rest(),
+            ]
+        };
+        let bits = [
+            FALLBACK,
+            ACCEL_REJECTED,
+            ACCEL_GATED,
+            GYRO_REJECTED,
+            INITIALIZED,
+            RECOVERED,
+            ACCEL_OVER_RANGE,
+            GYRO_OVER_RANGE,
+            BIAS_CALIBRATED,
+            ACCEL_RECOVERING,
+            AT_REST,
+        ];
+        for (i, &bit) in bits.iter().enumerate() {
+            let o = Output {
+                rest: [0.0f32; 3],
+                accel_norm: 1.0,
+                flags: bit,
+            };
+            let on = read(&o);
+            for (j, &v) in on.iter().enumerate() {
+                assert_eq!(v, i == j, "bit {i}, method {j}");
+            }
+        }
+        let all = Output {
+            rest: [0.0f32; 3],
+            accel_norm: 1.0,
+            flags: bits.iter().fold(0, |a, b| a | b),
+        };
+        assert!(read(&all).iter().all(|&v| v));
+        let text = format!("{all:?}");
+        for name in [
+            "fallback: true",
+            "accel_rejected: true",
+            "accel_gated: true",
+            "gyro_rejected: true",
+            "initialized: true",
+            "recovered: true",
+            "accel_over_range: true",
+            "gyro_over_range: true",
+            "bias_calibrated: true",
+            "accel_recovering: true",
+            "at_rest: true",
+        ] {
+            assert!(text.contains(name), "{name} in {text}");
+        }
+    }
 }

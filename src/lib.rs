@@ -35,7 +35,7 @@
 //! // accelerometer in g, gyro in rad/s, both in the sensor frame
 //! let out = est.update([q(0.0), q(0.0), q(1.0)], [q(0.0); 3], dt);
 //! let out = est.update([q(0.1), q(0.0), q(0.99)], [q(0.0), q(-0.2), q(0.0)], dt);
-//! assert!(out.rest[0] > 0 && !out.fallback);
+//! assert!(out.rest[0] > 0 && !out.fallback());
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 #![no_std]

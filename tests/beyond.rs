@@ -162,11 +162,11 @@ fn acceleration_gate_ignores_samples_far_from_1_g() {
     est.update([0.0, 0.0, 1.0].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
     // A 2 g tap sideways: gated, so even with wGyro = 0 the state holds.
     let out = est.update([2.0, 0.0, 0.5].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
-    assert!(out.accel_gated && !out.accel_rejected);
+    assert!(out.accel_gated() && !out.accel_rejected());
     assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 0.0, 1.0]);
     // 1.2 g passes the gate: with wGyro = 0 the state jumps to it.
     let out = est.update([0.0, 1.2, 0.0].map(I4F12::from_f64), [I4F12::ZERO; 3], dt);
-    assert!(!out.accel_gated);
+    assert!(!out.accel_gated());
     assert_eq!(out.rest.map(I4F12::to_f64), [0.0, 1.0, 0.0]);
 }
 
@@ -307,7 +307,7 @@ fn rotation_mode_free_fall_and_bad_gyro() {
     // Free fall: gyro step only.
     for _ in 0..50 {
         let out = est.update([I4F12::ZERO; 3], [1.0, 0.0, 0.0].map(I4F12::from_f64), dt);
-        assert!(out.accel_rejected && (norm(out.rest.map(I4F12::to_f64)) - 1.0).abs() < 1e-3);
+        assert!(out.accel_rejected() && (norm(out.rest.map(I4F12::to_f64)) - 1.0).abs() < 1e-3);
     }
     let r = est.rest().map(I4F12::to_f64);
     assert!((r[1].atan2(r[2]) - 0.5).abs() < 0.01, "{r:?}");

@@ -25,10 +25,10 @@ fn first_valid_sample_initializes_the_state() {
     let dt = TimeStep::from_seconds(0.01).unwrap();
     assert!(!est.is_initialized());
     let out = est.update([0.0; 3], [0.0; 3], dt);
-    assert!(out.accel_rejected && !out.initialized);
+    assert!(out.accel_rejected() && !out.initialized());
     assert_eq!(est.rest(), [0.0, 0.0, 1.0]);
     let out = est.update([0.0, 3.0, 4.0], [0.0; 3], dt);
-    assert!(out.initialized && !out.accel_rejected);
+    assert!(out.initialized() && !out.accel_rejected());
     assert_eq!(out.rest, [0.0, 0.6, 0.8]);
     assert_eq!(out.accel_norm, 5.0);
 }
@@ -50,7 +50,7 @@ fn tracks_rotation<T: Scalar>(form: Form, tol_deg: f64) {
         let th = rate * dt_s * n as f64;
         let up = [-th.sin(), 0.0, th.cos()];
         let out = est.update(to::<T>(up), to::<T>([0.0, rate, 0.0]), dt);
-        assert!(!out.fallback);
+        assert!(!out.fallback());
         worst = worst.max(angle_deg(back(out.rest), up));
     }
     assert!(
@@ -155,7 +155,7 @@ fn fallback_when_rz_is_near_zero_or_an_angle_reaches_90_degrees() {
     assert!(est.set_state(v, [0.0; 3]));
     assert!(rgyro(&est, [0.0, 0.0]).is_none());
     let out = est.update(v, [0.0; 3], dt);
-    assert!(out.fallback);
+    assert!(out.fallback());
     // Rz comfortable, but the integrated Ayz crosses 90 degrees within the step.
     let a: f64 = 1.5;
     let v = [0.0, a.sin(), a.cos()];
@@ -163,7 +163,7 @@ fn fallback_when_rz_is_near_zero_or_an_angle_reaches_90_degrees() {
     assert!(rgyro(&est, [0.0, 0.0]).is_some());
     assert!(rgyro(&est, [0.0, 7.0]).is_none()); // 1.5 + 0.07 rad
     let out = est.update(v, [7.0, 0.0, 0.0], dt);
-    assert!(out.fallback);
+    assert!(out.fallback());
     // The same state stepped away from 90 degrees: no fallback.
     assert!(rgyro(&est, [0.0, -7.0]).is_some());
 }
@@ -175,7 +175,7 @@ fn free_fall_keeps_the_gyro_step() {
         let dt = TimeStep::from_seconds(0.01).unwrap();
         est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
         let out = est.update(accel, [0.0, -1.0, 0.0], dt);
-        assert!(out.accel_rejected && !out.gyro_rejected);
+        assert!(out.accel_rejected() && !out.gyro_rejected());
         // Rest(n) = Rgyro: turned by 0.01 rad in the XZ plane.
         let turned = out.rest[0].atan2(out.rest[2]);
         assert!((turned - 0.01).abs() < 1e-12, "{turned}");
@@ -195,10 +195,10 @@ fn bad_gyro_reading_is_skipped_and_flagged() {
     est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
     let before = est.rest();
     let out = est.update([0.0, 0.0, 1.0], [f32::NAN, 0.0, 0.0], dt);
-    assert!(out.gyro_rejected && !out.fallback && !out.accel_rejected);
+    assert!(out.gyro_rejected() && !out.fallback() && !out.accel_rejected());
     assert_eq!(out.rest, before);
     let out = est.update([f32::NAN; 3], [0.0, f32::NEG_INFINITY, 0.0], dt);
-    assert!(out.gyro_rejected && out.accel_rejected);
+    assert!(out.gyro_rejected() && out.accel_rejected());
     assert_eq!(out.rest, before);
     assert!(out.rest.iter().all(|c| c.is_finite()));
 }

@@ -77,11 +77,11 @@ fn bits<T: Scalar>(o: &Output<T>) -> ([i64; 3], i64, [bool; 5]) {
         o.rest.map(T::to_raw),
         o.accel_norm.to_raw(),
         [
-            o.fallback,
-            o.accel_rejected,
-            o.accel_gated,
-            o.gyro_rejected,
-            o.initialized,
+            o.fallback(),
+            o.accel_rejected(),
+            o.accel_gated(),
+            o.gyro_rejected(),
+            o.initialized(),
         ],
     )
 }
@@ -122,8 +122,8 @@ fn static_equals_dynamic<T: Scalar>() {
             assert_eq!(bits(a), bits(b), "{label}: step {n}");
         }
         // The inputs reach the branches the comparison is meant to cover.
-        assert!(fixed.iter().any(|o| o.accel_rejected), "{label}");
-        assert!(fixed.iter().all(|o| o.initialized), "{label}");
+        assert!(fixed.iter().any(|o| o.accel_rejected()), "{label}");
+        assert!(fixed.iter().all(|o| o.initialized()), "{label}");
         let moved = fixed
             .windows(2)
             .filter(|w| bits(&w[0]).0 != bits(&w[1]).0)

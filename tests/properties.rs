@@ -254,7 +254,8 @@ fn step_gap_deg<T: Scalar>(c: &Case) -> f64 {
     let ot = et.update(c.acc.map(T::from_f64), c.gyro.map(T::from_f64), dtt);
     let of = ef.update(c.acc, c.gyro, dtf);
     assert_eq!(
-        ot.fallback, of.fallback,
+        ot.fallback(),
+        of.fallback(),
         "a plausible case took a different branch"
     );
     angle_deg(ot.rest.map(T::to_f64), of.rest)

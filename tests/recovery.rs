@@ -387,7 +387,7 @@ fn at_rest_is_flagged_only_with_the_tilt_at_rest() {
     let count = |cfg: Config| {
         let mut est = cfg.build::<f64>().unwrap();
         (0..200)
-            .filter(|_| est.update([0.0, 0.0, 1.0], [0.0; 3], dt).at_rest)
+            .filter(|_| est.update([0.0, 0.0, 1.0], [0.0; 3], dt).at_rest())
             .count()
     };
     // Still for 2 s at 100 Hz: the detector counts 0.01 s as 655/65536 s per step and

@@ -124,7 +124,7 @@ fn rejection_angle_is_the_setting() {
         est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
         let a = deg.to_radians();
         let out = est.update([a.sin(), 0.0, a.cos()], [0.0; 3], dt);
-        assert_eq!(out.accel_gated, rejected, "{deg} deg");
+        assert_eq!(out.accel_gated(), rejected, "{deg} deg");
     }
 }
 
@@ -148,7 +148,7 @@ fn bad_readings_keep_a_unit_state() {
         assert!((n - 1.0).abs() < 1e-5, "{o:?}");
     }
     let o = est.update([40.0, 0.0, 1.0], [50.0, 0.0, 0.0], dt);
-    assert!(o.accel_over_range && o.gyro_over_range && o.accel_gated);
+    assert!(o.accel_over_range() && o.gyro_over_range() && o.accel_gated());
 }
 
 /// Stages that are off are `()`: the recommended type is larger than the tuned one only by

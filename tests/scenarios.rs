@@ -82,7 +82,7 @@ fn no_over_range_flag_within_range() {
         let outs = run::<f64, _>(presets::recommended::<f64>().unwrap(), &t);
         assert!(
             outs.iter()
-                .all(|(o, _)| !o.gyro_over_range && !o.accel_over_range),
+                .all(|(o, _)| !o.gyro_over_range() && !o.accel_over_range()),
             "{name}"
         );
     }
@@ -104,7 +104,7 @@ fn clipped_gyro_is_flagged() {
     fn flags<T: Scalar>(cfg: &Config, t: &Trace) -> Vec<bool> {
         run::<T, _>(cfg.build::<T>().unwrap(), t)
             .iter()
-            .map(|(o, _)| o.gyro_over_range)
+            .map(|(o, _)| o.gyro_over_range())
             .collect()
     }
     let lim = 0.99 * 500f64.to_radians();
@@ -132,9 +132,9 @@ fn rates_in_degrees_are_flagged() {
         *g = g.map(f64::to_degrees);
     }
     let outs = run::<f64, _>(presets::recommended::<f64>().unwrap(), &t);
-    let flagged = outs.iter().filter(|(o, _)| o.gyro_over_range).count();
+    let flagged = outs.iter().filter(|(o, _)| o.gyro_over_range()).count();
     // Before the motion (15 s at rest): no flag; in motion, flags.
-    assert!(outs[..1400].iter().all(|(o, _)| !o.gyro_over_range));
+    assert!(outs[..1400].iter().all(|(o, _)| !o.gyro_over_range()));
     assert!(flagged > 100, "{flagged} flagged samples");
 }
 
@@ -153,10 +153,10 @@ fn bias_flag_after_a_still_start() {
         let o = est.update(t.acc_g[k], t.gyr[k], dt);
         let s = k as f64 / t.rate_hz;
         if s < 3.9 {
-            assert!(!o.bias_calibrated, "calibrated at {s} s");
+            assert!(!o.bias_calibrated(), "calibrated at {s} s");
         }
         if (4.1..15.0).contains(&s) {
-            assert!(o.bias_calibrated, "not calibrated at {s} s");
+            assert!(o.bias_calibrated(), "not calibrated at {s} s");
             let b = est.gyro_bias();
             for i in 0..3 {
                 assert!(
@@ -174,7 +174,7 @@ fn bias_flag_after_a_still_start() {
 fn bias_flag_when_starting_in_motion() {
     let t = trace("moving_start");
     let outs = run::<f64, _>(presets::recommended::<f64>().unwrap(), &t);
-    let first = outs.iter().position(|(o, _)| o.bias_calibrated).unwrap();
+    let first = outs.iter().position(|(o, _)| o.bias_calibrated()).unwrap();
     let s = first as f64 / t.rate_hz;
     assert!((29.9..31.0).contains(&s), "calibrated at {s} s");
 }
@@ -198,7 +198,7 @@ fn rejection_recovers_from_a_miscalibrated_accelerometer() {
     })
     .unwrap();
     let outs = run::<f64, _>(rotation().with_gate(gate), &t);
-    assert!(outs.iter().any(|(o, _)| o.accel_recovering));
+    assert!(outs.iter().any(|(o, _)| o.accel_recovering()));
     let worst = max_error_after(&t, &outs, 10.0);
     assert!(
         worst <= bound(6.20),

@@ -412,9 +412,9 @@ impl InType for Run<'_> {
                 reference: reference
                     .as_mut()
                     .map(|(r, dt64)| r.update(row.acc, row.gyr, *dt64).rest),
-                fallback: out.fallback,
-                accel_rejected: out.accel_rejected,
-                gyro_rejected: out.gyro_rejected,
+                fallback: out.fallback(),
+                accel_rejected: out.accel_rejected(),
+                gyro_rejected: out.gyro_rejected(),
             };
             (self.each)(i, &step);
         }

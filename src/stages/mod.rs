@@ -23,7 +23,7 @@
 //! let dt = TimeStep::from_hz(100)?;
 //! est.update([0.0, 0.0, 1.0], [0.0; 3], dt);
 //! let out = est.update([0.0, 0.0, 1.5], [0.0; 3], dt); // 1.5 g: gated out
-//! assert!(out.accel_gated);
+//! assert!(out.accel_gated());
 //! # Ok::<(), inclino::ConfigError>(())
 //! ```
 

@@ -34,11 +34,11 @@ struct Ticked<E, P: Scalar> {
 
 #[inline(always)]
 fn out<P: Scalar>(o: inclino::Output<P>) -> StepOut<P> {
-    let flags = o.fallback as u32
-        | (o.accel_rejected as u32) << 1
-        | (o.gyro_rejected as u32) << 2
-        | (o.initialized as u32) << 3
-        | (o.accel_gated as u32) << 4;
+    let flags = o.fallback() as u32
+        | (o.accel_rejected() as u32) << 1
+        | (o.gyro_rejected() as u32) << 2
+        | (o.initialized() as u32) << 3
+        | (o.accel_gated() as u32) << 4;
     StepOut {
         v: [o.rest[0], o.rest[1], o.rest[2], o.accel_norm],
         flags,

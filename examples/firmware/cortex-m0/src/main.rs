@@ -92,7 +92,7 @@ fn main() -> ! {
                 writeln!(
                     out,
                     "deg/s{}",
-                    if step.accel_gated { " (gated)" } else { "" }
+                    if step.accel_gated() { " (gated)" } else { "" }
                 )
             })();
         }
