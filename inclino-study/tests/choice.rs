@@ -69,8 +69,17 @@ fn the_committed_figures_name_their_commit_and_join_by_mode_name() {
             })
             .map(|r| r.per_step.round())
     };
-    assert_eq!(avr("f32+avr-libc"), Some(51_863.0));
-    assert_eq!(avr("I16F16"), Some(25_619.0));
+    // The same figures as the committed file's own lines for them (read here as text).
+    let line = |p: &str| {
+        cost::COMMITTED
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("atmega328p,{p},Config::rotation(),cycles,")))
+            .and_then(|rest| rest.split(',').next())
+            .map(|v| v.parse::<f64>().unwrap().round())
+    };
+    assert!(line("f32+avr-libc").is_some() && line("I16F16").is_some());
+    assert_eq!(avr("f32+avr-libc"), line("f32+avr-libc"));
+    assert_eq!(avr("I16F16"), line("I16F16"));
     // Every step row of the table names a mode the study runs (the timer-fed variants are
     // the harness's own: the same estimator with another time step).
     for r in t
