@@ -6,9 +6,9 @@
 // Tests fail by panicking; the library-code lints against unwrap/expect/panic do not apply.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-const README: &str = include_str!("../README.md");
-const COST: &str = include_str!("../inclino-study/data/cost-committed.csv");
-const BEYOND: &str = include_str!("../docs/BEYOND.md");
+const README: &str = include_str!("../../README.md");
+const COST: &str = include_str!("../data/cost-committed.csv");
+const BEYOND: &str = include_str!("../../docs/BEYOND.md");
 
 /// `per_step` (or, with `flash`, `flash_bytes`) of the committed cost table's row.
 fn cost(chip: &str, precision: &str, mode: &str, metric: &str, flash: bool) -> f64 {
