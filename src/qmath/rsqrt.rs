@@ -94,8 +94,9 @@ fn seed_interval(m16: u32) -> usize {
 fn rsqrt_seed_line(m16: u32) -> u32 {
     let k = seed_interval(m16);
     let [a, d] = RSQRT_LINE_Q16[k];
-    // m's offset in its interval, in Q14 (< 2^11; 0 for an `m` below the table).
-    let offset = m16.saturating_sub((k as u32 + 8) << 11) & 0x7FF;
+    // m's offset in its interval, in Q14: the intervals start at multiples of 2^11, so it
+    // is m's low 11 bits (< 2^11 whatever `m`).
+    let offset = m16 & 0x7FF;
     // d·offset < 2^12·2^11: the drop, rounded, at most d ≤ a.
     a as u32 - ((mul_u16_u16_u32(d, offset as u16) + (1 << 10)) >> 11)
 }
