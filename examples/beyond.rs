@@ -111,13 +111,15 @@ fn main() {
         for lpf in [None, Some(0.5), Some(0.75), Some(1.0), Some(1.5), Some(2.0)] {
             for gate in [None, Some(0.5)] {
                 for bias in [false, true] {
-                    grid.push(Setting {
-                        tau,
-                        lpf,
-                        gate,
-                        bias,
-                        trapezoid: true,
-                    });
+                    for trapezoid in [false, true] {
+                        grid.push(Setting {
+                            tau,
+                            lpf,
+                            gate,
+                            bias,
+                            trapezoid,
+                        });
+                    }
                 }
             }
         }
@@ -161,20 +163,45 @@ fn main() {
             .unwrap()
     };
     type Pick<'a> = (&'a str, &'a dyn Fn(&Setting) -> bool);
-    let steps: [Pick; 4] = [
+    let steps: [Pick; 5] = [
         ("rotation + time constant", &|s| {
-            s.lpf.is_none() && s.gate.is_none() && !s.bias
+            s.lpf.is_none() && s.gate.is_none() && !s.bias && !s.trapezoid
         }),
         ("+ gyro bias", &|s| {
-            s.lpf.is_none() && s.gate.is_none() && s.bias
+            s.lpf.is_none() && s.gate.is_none() && s.bias && !s.trapezoid
         }),
-        ("+ acceleration gate", &|s| s.lpf.is_none() && s.bias),
-        ("+ low-pass in the gyro frame", &|s| s.bias),
+        ("+ acceleration gate", &|s| {
+            s.lpf.is_none() && s.bias && !s.trapezoid
+        }),
+        ("+ low-pass in the gyro frame", &|s| s.bias && !s.trapezoid),
+        ("the row above with the trapezoid rule", &|s| {
+            s.bias && s.trapezoid
+        }),
     ];
     for (label, pred) in steps {
         let (s, e) = best_where(pred);
         print_row(&format!("{label} ({})", s.label()), e);
     }
+    // When the gyro's samples happen: the truth's rate over one period (from the optical
+    // quaternions) against the gyro sample, shifted by whole periods, the best shift refined
+    // by a parabola through the three around the least.
+    let lags: Vec<String> = TRIALS
+        .iter()
+        .zip(&names)
+        .map(|(t, n)| {
+            let rows = inclino_data::read_broad(&dir.join(t)).unwrap();
+            format!("{n}: {:.2}", gyro_lag_periods(&rows))
+        })
+        .collect();
+    println!(
+        "\nThe trapezoid rule (the mean of this and the previous sample) is exact for samples of \
+         the rate at their instants. A MEMS gyro's sample is its rate averaged over the period it \
+         ends, behind its own low-pass: on these trials a sample matches the truth's rate over \
+         the period ending this many periods before it (0 for an ideal averaging gyro): {}. \
+         Integrating each sample over the period it ends follows the motion with that lag; the \
+         trapezoid rule adds half a period. The presets integrate each sample over its period.",
+        lags.join(", ")
+    );
 
     // Leave one out: tune on four trials, check on the fifth.
     println!("\n## Leave one out (tuned on the other four, f64)\n");
@@ -213,9 +240,25 @@ fn main() {
         .min_by(|a, b| mean(&a.1).total_cmp(&mean(&b.1)))
         .unwrap();
     println!("\nBest on all five in the grid: {}.", best.label());
+    let best_mean = results
+        .iter()
+        .map(|(_, e)| mean(e))
+        .fold(f64::INFINITY, f64::min);
     println!("\n## `Config::rotation()`, every precision\n");
+    let preset = Config::rotation();
+    let preset_setting = Setting {
+        tau: match preset.weight {
+            Weight::TimeConstant(t) => t,
+            Weight::WGyro(_) => f64::NAN,
+        },
+        lpf: preset.accel_lpf_s,
+        gate: preset.accel_gate_g,
+        bias: preset.gyro_bias.is_some(),
+        trapezoid: preset.trapezoid,
+    };
     println!(
-        "The preset (tau=1 lpf=1.5 gate=- bias=on trap=on). Deviation: the angle between this"
+        "The preset ({}). Deviation: the angle between this",
+        preset_setting.label()
     );
     println!("precision's estimate and the f64 run of the same configuration, over every row.\n");
     println!(
@@ -238,6 +281,13 @@ fn main() {
     precision_row::<I8F24>("I8F24", &data, &cfg, &f64_runs);
     precision_row::<I4F12>("I4F12", &data, &cfg, &f64_runs);
     precision_row::<I6F10>("I6F10", &data, &cfg, &f64_runs);
+    if preset_mean > best_mean + 5e-4 {
+        println!(
+            "\nThe preset's mean is {:.3}° above the grid's best; its settings are chosen \
+             on the scenario suite too: docs/BEYOND.md, the recommended preset.",
+            preset_mean - best_mean
+        );
+    }
     println!("\n## Against the accuracy aim\n");
     println!(
         "- Mean inclination RMSE of `Config::rotation()` over the five trials, f64: {preset_mean:.3}° \
@@ -265,6 +315,45 @@ fn main() {
     );
     println!("  them; their deviation from their own f64 run is in the last column.");
     println!("- Cost per step on Cortex-M0 and AVR: docs/COST.md (mode `rotation`, `Config::rotation()`).");
+}
+
+/// How many sample periods before its own time a gyro sample best matches the truth's mean
+/// rate over one period: the shift `s` (whole periods, refined by a parabola) minimizing the
+/// RMS difference between the gyro at row `n` and the truth's rate over `(n − s − 1, n − s]`.
+fn gyro_lag_periods(rows: &[inclino_data::BroadRow]) -> f64 {
+    let period = (rows[rows.len() - 1].t_s - rows[0].t_s) / (rows.len() - 1) as f64;
+    // The truth's rate over (k − 1, k], body frame, rad/s: q(k−1)* ⊗ q(k) = [cos, sin·axis].
+    let truth_rate = |k: usize| -> Option<[f64; 3]> {
+        let (a, b) = (rows[k - 1].gt_quat?, rows[k].gt_quat?);
+        let [w1, x1, y1, z1] = [a[0], -a[1], -a[2], -a[3]];
+        let [w2, x2, y2, z2] = b;
+        let w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2;
+        let v = [
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ];
+        let sign = if w < 0.0 { -1.0 } else { 1.0 };
+        Some(v.map(|c| 2.0 * sign * c / period))
+    };
+    let shifts: Vec<(i64, f64)> = (-3i64..=3)
+        .map(|s| {
+            let (mut sum, mut count) = (0.0, 0usize);
+            for (n, row) in rows.iter().enumerate().take(rows.len() - 4).skip(4) {
+                if let Some(t) = truth_rate((n as i64 - s) as usize) {
+                    let g = row.gyr_rad_s;
+                    sum += (0..3).map(|i| (g[i] - t[i]).powi(2)).sum::<f64>();
+                    count += 1;
+                }
+            }
+            (s, (sum / count.max(1) as f64).sqrt())
+        })
+        .collect();
+    let i = (1..shifts.len() - 1)
+        .min_by(|&a, &b| shifts[a].1.total_cmp(&shifts[b].1))
+        .unwrap();
+    let (y0, y1, y2) = (shifts[i - 1].1, shifts[i].1, shifts[i + 1].1);
+    shifts[i].0 as f64 + 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2)
 }
 
 fn print_row(label: &str, e: &[f64]) {

@@ -101,7 +101,7 @@ impl Config {
     /// The rotation mode with the settings tuned on the five BROAD trials
     /// (docs/BEYOND.md; [`crate::presets::tuned`]): `τ = 1 s`, the accelerometer
     /// low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with its
-    /// defaults, trapezoid rule.
+    /// defaults, each gyro sample integrated over the period it ends (no trapezoid rule).
     pub const ROTATION: Config = Preset::Tuned.config();
 
     /// The recommended settings ([`crate::presets::recommended`]): [`Config::ROTATION`] with

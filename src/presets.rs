@@ -20,22 +20,20 @@ use crate::rotation::Rotation;
 use crate::scalar::Scalar;
 use crate::stages::{
     AccelLowPass, BiasEstimator, BiasTracker, BiasTracking, GyroBias, RangeCheck, SensorRange,
-    Trapezoid,
 };
 
 /// The article's method (either form) with no stage.
 pub type ArticleSeed<T> = Estimator<T, Article<T>>;
 /// The rotation update with no stage.
 pub type PlainRotation<T> = Estimator<T, Rotation<T>>;
-/// The rotation update with the gyro bias, the trapezoid rule and the accelerometer
-/// low-pass ([`Config::ROTATION`]).
-pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, Trapezoid<T>, (), AccelLowPass<T>>;
+/// The rotation update with the gyro bias and the accelerometer low-pass
+/// ([`Config::ROTATION`]).
+pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, (), (), AccelLowPass<T>>;
 
 /// The recommended estimator: the rotation update with the bias tracked at rest and in
-/// motion, the trapezoid rule, the range check and the accelerometer low-pass
-/// ([`Config::RECOMMENDED`]).
+/// motion, the range check and the accelerometer low-pass ([`Config::RECOMMENDED`]).
 pub type Recommended<T> =
-    Estimator<T, Rotation<T>, BiasTracker<T>, Trapezoid<T>, RangeCheck<T>, AccelLowPass<T>>;
+    Estimator<T, Rotation<T>, BiasTracker<T>, (), RangeCheck<T>, AccelLowPass<T>>;
 
 // The settings of every preset, written once: the typed builders below read them, and
 // `Preset::config` (hence `Config::ARTICLE`, `Config::ROTATION`, `Config::RECOMMENDED`)
@@ -76,10 +74,12 @@ const ROTATION: Config = Config {
     ..ARTICLE
 };
 
-/// [`tuned`]: tuned on the five BROAD trials (docs/BEYOND.md).
+/// [`tuned`]: tuned on the five BROAD trials (docs/BEYOND.md). Each gyro sample is
+/// integrated over the period it ends (no trapezoid rule): a MEMS gyro's sample is its rate
+/// averaged over the period before it, behind its own low-pass, and the mean with the previous
+/// sample would delay the turn by another half period.
 const TUNED: Config = Config {
     weight: Weight::TimeConstant(1.0),
-    trapezoid: true,
     gyro_bias: Some(BiasConfig::AtRest(GyroBias::DEFAULT)),
     accel_lpf_s: Some(1.5),
     ..ROTATION
@@ -148,7 +148,7 @@ const _: () = assert!(matches!(ROTATION.mode, ModeConfig::Rotation) && stage_fre
 
 /// The rotation update tuned on the five BROAD trials (docs/BEYOND.md): `τ = 1 s`, the
 /// accelerometer low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with
-/// its defaults, trapezoid rule.
+/// its defaults.
 pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
     /// The settings of [`Tuned`]'s stages (a compile error if the preset has others).
     const BIAS: GyroBias = match TUNED.gyro_bias {
@@ -171,14 +171,11 @@ pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
         Ok(l) => l,
         Err(e) => return Err(e),
     };
-    Ok(est
-        .with_bias(bias)
-        .with_integration(Trapezoid::new())
-        .with_lowpass(lowpass))
+    Ok(est.with_bias(bias).with_lowpass(lowpass))
 }
 const _: () = assert!(
     matches!(TUNED.mode, ModeConfig::Rotation)
-        && TUNED.trapezoid
+        && !TUNED.trapezoid
         && TUNED.accel_gate_g.is_none()
         && TUNED.rejection.is_none()
         && TUNED.sensor_range.is_none()
@@ -186,7 +183,7 @@ const _: () = assert!(
 
 /// The recommended preset, for a device that may start in motion and for readings that may
 /// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 1 s`, low-pass 1.5 s,
-/// trapezoid rule) with the gyro bias tracked at rest (gyro and accelerometer steadiness) and
+/// each gyro sample over the period it ends) with the gyro bias tracked at rest (gyro and accelerometer steadiness) and
 /// in motion ([`BiasTracking::DEFAULT`]), and the range check for ±16 g and ±2000 deg/s
 /// ([`SensorRange::DEFAULT`]): `Output` flags over-range readings and whether the bias is
 /// calibrated. Results on the BROAD trials and the scenario suite: docs/BEYOND.md.
@@ -220,15 +217,11 @@ pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
         Ok(l) => l,
         Err(e) => return Err(e),
     };
-    Ok(est
-        .with_bias(bias)
-        .with_integration(Trapezoid::new())
-        .with_gate(range)
-        .with_lowpass(lowpass))
+    Ok(est.with_bias(bias).with_gate(range).with_lowpass(lowpass))
 }
 const _: () = assert!(
     matches!(RECOMMENDED.mode, ModeConfig::Rotation)
-        && RECOMMENDED.trapezoid
+        && !RECOMMENDED.trapezoid
         && RECOMMENDED.accel_gate_g.is_none()
         && RECOMMENDED.rejection.is_none()
 );

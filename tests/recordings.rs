@@ -12,12 +12,13 @@ use fixed::types::{I16F16, I6F10, I8F24};
 use inclino::Config;
 
 /// docs/BEYOND.md: `Config::rotation()` in f64, RMSE over motion per trial, degrees.
-const PUBLISHED_F64: [f64; 5] = [0.569, 1.874, 0.841, 0.789, 1.443];
+const PUBLISHED_F64: [f64; 5] = [0.570, 1.531, 0.596, 0.727, 1.222];
 /// docs/BEYOND.md: deviation from the own f64 run over all five trials, RMS degrees
-/// (published 0.00173, 0.00001, 0.10257; asserted rounded up at the next digit).
+/// (published 0.00112, 0.00000, 0.06873; asserted rounded up at the first digit, the
+/// I8F24 one at 0.00001).
 const DEV_I16F16: f64 = 0.002;
-const DEV_I8F24: f64 = 0.00002;
-const DEV_I6F10: f64 = 0.11;
+const DEV_I8F24: f64 = 0.00001;
+const DEV_I6F10: f64 = 0.07;
 
 /// RMS over all rows of the angle between two runs, degrees (sum of squares, count).
 fn dev(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, usize) {

@@ -19,17 +19,17 @@ use robust_common::{max_error_after, rmse_moving, run, shared_broad, Trace};
 
 /// `(scenario, measured RMSE f64, measured RMSE I16F16)`, degrees, recommended preset.
 const MEASURED: [(&str, f64, f64); 11] = [
-    ("still_then_moving", 0.724, 0.724),
-    ("moving_start", 3.541, 3.541),
-    ("acc_gain_offset", 3.365, 3.366),
-    ("gyro_bias_drift", 2.124, 2.124),
-    ("vibration_40hz", 0.665, 0.665),
-    ("fast_spin", 0.880, 0.879),
-    ("rate_50hz", 0.935, 0.935),
-    ("rate_100hz", 0.751, 0.751),
-    ("rate_285hz", 0.693, 0.693),
-    ("rate_1000hz", 0.688, 0.688),
-    ("walking", 0.315, 0.315),
+    ("still_then_moving", 0.651, 0.651),
+    ("moving_start", 3.602, 3.602),
+    ("acc_gain_offset", 3.371, 3.372),
+    ("gyro_bias_drift", 2.102, 2.101),
+    ("vibration_40hz", 0.647, 0.647),
+    ("fast_spin", 0.576, 0.575),
+    ("rate_50hz", 0.689, 0.689),
+    ("rate_100hz", 0.672, 0.672),
+    ("rate_285hz", 0.683, 0.683),
+    ("rate_1000hz", 0.715, 0.716),
+    ("walking", 0.257, 0.258),
 ];
 
 /// The measured value plus the margin of the module doc.
@@ -222,11 +222,11 @@ fn recommended_on_broad() {
     };
     // (trial, f64, I16F16), measured by examples/robust.rs.
     let measured = [
-        ("01", 0.552, 0.552),
-        ("08", 1.864, 1.865),
-        ("24", 0.890, 0.890),
-        ("15", 0.805, 0.805),
-        ("28", 1.452, 1.452),
+        ("01", 0.566, 0.566),
+        ("08", 1.517, 1.518),
+        ("24", 0.676, 0.677),
+        ("15", 0.747, 0.747),
+        ("28", 1.243, 1.243),
     ];
     for (t, (name, m64, m16)) in trials.iter().zip(measured) {
         assert_eq!(t.name, name);

@@ -24,7 +24,7 @@ use inclino::TimeStep;
 /// The numeric type: Q16.16 (integer arithmetic only on the M0).
 type Q = I16F16;
 
-/// The estimator (gyro bias, trapezoid rule, accelerometer low-pass; `presets::recommended()`
+/// The estimator (gyro bias, accelerometer low-pass; `presets::recommended()`
 /// where the crate has it), evaluated by the compiler: a bad setting is a compile error.
 const EST: Tuned<Q> = inclino::const_ok!(presets::tuned());
 /// The MPU-6050 at power-on: ±2 g (16384 counts/g) and ±250 deg/s (131 counts per deg/s).

@@ -24,7 +24,7 @@ use inclino::TimeStep;
 /// The numeric type: Q4.12 (±8, LSB 2.4e-4): holds ±2 g and ±250 deg/s (4.4 rad/s).
 type Q = I4F12;
 
-/// The estimator (gyro bias, trapezoid rule, accelerometer low-pass; `presets::recommended()`
+/// The estimator (gyro bias, accelerometer low-pass; `presets::recommended()`
 /// where the crate has it), evaluated by the compiler: a bad setting is a compile error.
 const EST: Tuned<Q> = inclino::const_ok!(presets::tuned());
 /// The MPU-6050 at power-on: ±2 g (16384 counts/g) and ±250 deg/s (131 counts per deg/s).
