@@ -10,7 +10,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
-use inclino::{Config, GyroBias, ModeConfig, Scalar, Weight};
+use inclino::{Config, GyroBias, LowPass, ModeConfig, Scalar, Weight};
 use std::path::PathBuf;
 
 #[path = "../tests/common/mod.rs"]
@@ -32,6 +32,7 @@ fn deviation(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {
 struct Setting {
     tau: f64,
     lpf: Option<f64>,
+    second_order: bool,
     gate: Option<f64>,
     bias: bool,
     trapezoid: bool,
@@ -42,7 +43,13 @@ impl Setting {
         Config {
             mode: ModeConfig::Rotation,
             weight: Weight::TimeConstant(self.tau),
-            accel_lpf_s: self.lpf,
+            accel_lpf: self.lpf.map(|t| {
+                if self.second_order {
+                    LowPass::SecondOrder(t)
+                } else {
+                    LowPass::FirstOrder(t)
+                }
+            }),
             accel_gate_g: self.gate,
             gyro_bias: self.bias.then(|| GyroBias::default().into()),
             trapezoid: self.trapezoid,
@@ -52,8 +59,9 @@ impl Setting {
     fn label(&self) -> String {
         let o = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v}"));
         format!(
-            "tau={} lpf={} gate={} bias={} trap={}",
+            "tau={} {}={} gate={} bias={} trap={}",
             self.tau,
+            if self.second_order { "lpf2" } else { "lpf" },
             o(self.lpf),
             o(self.gate),
             if self.bias { "on" } else { "off" },
@@ -109,16 +117,22 @@ fn main() {
     let mut grid = Vec::new();
     for tau in [1.0, 1.5, 2.0, 3.0, 5.0] {
         for lpf in [None, Some(0.5), Some(0.75), Some(1.0), Some(1.5), Some(2.0)] {
-            for gate in [None, Some(0.5)] {
-                for bias in [false, true] {
-                    for trapezoid in [false, true] {
-                        grid.push(Setting {
-                            tau,
-                            lpf,
-                            gate,
-                            bias,
-                            trapezoid,
-                        });
+            for second_order in [false, true] {
+                if second_order && lpf.is_none() {
+                    continue;
+                }
+                for gate in [None, Some(0.5)] {
+                    for bias in [false, true] {
+                        for trapezoid in [false, true] {
+                            grid.push(Setting {
+                                tau,
+                                lpf,
+                                second_order,
+                                gate,
+                                bias,
+                                trapezoid,
+                            });
+                        }
                     }
                 }
             }
@@ -163,7 +177,7 @@ fn main() {
             .unwrap()
     };
     type Pick<'a> = (&'a str, &'a dyn Fn(&Setting) -> bool);
-    let steps: [Pick; 5] = [
+    let steps: [Pick; 6] = [
         ("rotation + time constant", &|s| {
             s.lpf.is_none() && s.gate.is_none() && !s.bias && !s.trapezoid
         }),
@@ -173,7 +187,13 @@ fn main() {
         ("+ acceleration gate", &|s| {
             s.lpf.is_none() && s.bias && !s.trapezoid
         }),
-        ("+ low-pass in the gyro frame", &|s| s.bias && !s.trapezoid),
+        ("+ low-pass in the gyro frame", &|s| {
+            s.bias && !s.trapezoid && !s.second_order
+        }),
+        (
+            "+ the low-pass corrected toward the estimate (second order)",
+            &|s| s.bias && !s.trapezoid,
+        ),
         ("the row above with the trapezoid rule", &|s| {
             s.bias && s.trapezoid
         }),
@@ -251,7 +271,8 @@ fn main() {
             Weight::TimeConstant(t) => t,
             Weight::WGyro(_) => f64::NAN,
         },
-        lpf: preset.accel_lpf_s,
+        lpf: preset.accel_lpf.map(LowPass::tau_s),
+        second_order: matches!(preset.accel_lpf, Some(LowPass::SecondOrder(_))),
         gate: preset.accel_gate_g,
         bias: preset.gyro_bias.is_some(),
         trapezoid: preset.trapezoid,

@@ -25,7 +25,9 @@
 
 use fixed::types::*;
 use inclino::scalar::Format;
-use inclino::{BiasConfig, Config, GyroBias, ModeConfig, Scalar, TickClock, TimeStep, Weight};
+use inclino::{
+    BiasConfig, Config, GyroBias, LowPass, ModeConfig, Scalar, TickClock, TimeStep, Weight,
+};
 use std::process::ExitCode;
 
 /// A small deterministic generator (splitmix64).
@@ -93,7 +95,11 @@ fn random_config(r: &mut Rng) -> Config {
             })
         }),
         accel_gate_g: (r.pick(3) == 0).then(|| r.range(0.05, 0.5)),
-        accel_lpf_s: (r.pick(2) == 0).then(|| r.range(0.1, 3.0)),
+        accel_lpf: match r.pick(4) {
+            0 => Some(LowPass::FirstOrder(r.range(0.1, 3.0))),
+            1 => Some(LowPass::SecondOrder(r.range(0.1, 3.0))),
+            _ => None,
+        },
         ..Config::ARTICLE
     }
     .with_stages_of(r)
@@ -277,10 +283,16 @@ fn soak<T: Scalar>(name: &str, steps: u64, seed: u64) -> Result<Tally, String> {
         let up = r.unit();
         let a = up.map(T::from_f64);
         let tau = tau_s(&cfg, hz);
-        let lpf = cfg.accel_lpf_s.unwrap_or(0.0);
         // The bound of a first-order filter from any angle: the recovery period (1 s),
-        // then 60° to 1° (4.2 τ); a low-pass adds its own 4.2 τ to follow the new input.
-        let bound_s = 1.0 + 4.2 * tau + 4.2 * lpf;
+        // then 60° to 1° (4.2 τ); a first-order low-pass adds its own 4.2 τ to follow the
+        // new input. The second-order one decays with a time constant of at most
+        // max(2τ, τ_lpf): 4.2 τ more.
+        let (lpf, extra) = match cfg.accel_lpf {
+            Some(LowPass::FirstOrder(l)) => (l, 0.0),
+            Some(LowPass::SecondOrder(l)) => (l, tau),
+            None => (0.0, 0.0),
+        };
+        let bound_s = 1.0 + 4.2 * (tau + extra) + 4.2 * lpf;
         let cap = ((bound_s * 4.0 + 60.0) * hz) as usize;
         let mut recovered = None;
         for i in 0..cap {

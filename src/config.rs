@@ -19,8 +19,8 @@ use crate::presets::Preset;
 use crate::rotation::Rotation;
 use crate::scalar::{Coef, Scalar};
 use crate::stages::{
-    AccelGate, AccelLowPass, AccelRejection, BiasEstimator, BiasTracker, BiasTracking, GyroBias,
-    GyroStage, RangeCheck, Rejection, SensorRange, Trapezoid,
+    AccelFilter, AccelGate, AccelLowPass, AccelLowPass2, AccelRejection, BiasEstimator,
+    BiasTracker, BiasTracking, GyroBias, GyroStage, RangeCheck, Rejection, SensorRange, Trapezoid,
 };
 
 /// The mode and its own settings.
@@ -69,6 +69,28 @@ impl From<BiasTracking> for BiasConfig {
     }
 }
 
+/// The accelerometer low-pass in the gyro-turned frame, with its time constant `τ_l`, s
+/// (finite, > 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LowPass {
+    /// [`AccelLowPass`]: the state follows the sample; with the weight's time constant, two
+    /// first-order low-passes in a row.
+    FirstOrder(f64),
+    /// [`AccelLowPass2`]: the state follows the sample's disagreement with the estimate;
+    /// with the weight's time constant `τ`, one second-order low-pass (`ω₀ = 1/√(τ·τ_l)`,
+    /// `ζ = ½·√(τ_l/τ)`).
+    SecondOrder(f64),
+}
+
+impl LowPass {
+    /// The time constant `τ_l`, s.
+    pub const fn tau_s(self) -> f64 {
+        match self {
+            LowPass::FirstOrder(t) | LowPass::SecondOrder(t) => t,
+        }
+    }
+}
+
 /// Estimator settings, validated by [`Config::build`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -83,9 +105,8 @@ pub struct Config {
     pub gyro_bias: Option<BiasConfig>,
     /// Ignore the accelerometer where `||Racc| − 1|` exceeds this, g ([`AccelGate`]).
     pub accel_gate_g: Option<f64>,
-    /// Low-pass the accelerometer with this time constant, s, in the gyro-turned frame
-    /// ([`AccelLowPass`]).
-    pub accel_lpf_s: Option<f64>,
+    /// Low-pass the accelerometer in the gyro-turned frame ([`LowPass`]).
+    pub accel_lpf: Option<LowPass>,
     /// Reject accelerometer samples that disagree with the gyro, with recovery
     /// ([`AccelRejection`]).
     pub rejection: Option<Rejection>,
@@ -99,9 +120,10 @@ impl Config {
     pub const ARTICLE: Config = Preset::Article.config();
 
     /// The rotation mode with the settings tuned on the five BROAD trials
-    /// (docs/BEYOND.md; [`crate::presets::tuned`]): `τ = 1 s`, the accelerometer
-    /// low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with its
-    /// defaults, each gyro sample integrated over the period it ends (no trapezoid rule).
+    /// (docs/BEYOND.md; [`crate::presets::tuned`]): `τ = 2 s`, the accelerometer
+    /// low-passed with 1.5 s in the gyro-turned frame and corrected toward the estimate (one
+    /// second-order low-pass, [`AccelLowPass2`]), gyro bias estimation with its defaults,
+    /// each gyro sample integrated over the period it ends (no trapezoid rule).
     pub const ROTATION: Config = Preset::Tuned.config();
 
     /// The recommended settings ([`crate::presets::recommended`]): [`Config::ROTATION`] with
@@ -160,9 +182,13 @@ impl Config {
             },
             None => None,
         };
-        let lowpass = match self.accel_lpf_s {
-            Some(t) => match AccelLowPass::new(t) {
-                Ok(l) => Some(l),
+        let lowpass = match self.accel_lpf {
+            Some(LowPass::FirstOrder(t)) => match AccelLowPass::new(t) {
+                Ok(l) => Some(AnyLowPass::First(l)),
+                Err(e) => return Err(e),
+            },
+            Some(LowPass::SecondOrder(t)) => match AccelLowPass2::new(t) {
+                Ok(l) => Some(AnyLowPass::Second(l)),
                 Err(e) => return Err(e),
             },
             None => None,
@@ -197,7 +223,7 @@ pub type DynEstimator<T> = Estimator<
     Option<AnyBias<T>>,
     Option<Trapezoid<T>>,
     DynGate<T>,
-    Option<AccelLowPass<T>>,
+    Option<AnyLowPass<T>>,
 >;
 
 /// The gates of a [`DynEstimator`]: the magnitude gate, the rejection with recovery and the
@@ -206,6 +232,50 @@ pub type DynGate<T> = (
     Option<AccelGate<T>>,
     (Option<AccelRejection<T>>, Option<RangeCheck<T>>),
 );
+
+/// An accelerometer low-pass chosen at run time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyLowPass<T: Scalar> {
+    /// First order ([`AccelLowPass`]).
+    First(AccelLowPass<T>),
+    /// Corrected toward the estimate ([`AccelLowPass2`]).
+    Second(AccelLowPass2<T>),
+}
+
+impl<T: Scalar> AccelFilter<T> for AnyLowPass<T> {
+    fn turns(&self) -> bool {
+        match self {
+            AnyLowPass::First(l) => l.turns(),
+            AnyLowPass::Second(l) => l.turns(),
+        }
+    }
+    fn retime(&mut self, k: &StepCoefs<T>) {
+        match self {
+            AnyLowPass::First(l) => l.retime(k),
+            AnyLowPass::Second(l) => l.retime(k),
+        }
+    }
+    fn reset(&mut self, accel: [T; 3]) {
+        match self {
+            AnyLowPass::First(l) => l.reset(accel),
+            AnyLowPass::Second(l) => l.reset(accel),
+        }
+    }
+    fn vote(
+        &mut self,
+        rest: [T; 3],
+        accel: [T; 3],
+        unit: Option<[T; 3]>,
+        usable: bool,
+        turn: Option<&Turn<T>>,
+        k: &StepCoefs<T>,
+    ) -> Option<[T; 3]> {
+        match self {
+            AnyLowPass::First(l) => l.vote(rest, accel, unit, usable, turn, k),
+            AnyLowPass::Second(l) => l.vote(rest, accel, unit, usable, turn, k),
+        }
+    }
+}
 
 /// A bias stage chosen at run time.
 #[derive(Clone, Copy, Debug, PartialEq)]

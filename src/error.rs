@@ -34,7 +34,7 @@ pub enum ConfigError {
     TimeStep,
     /// A gyro channel index of the axis map is not 0, 1 or 2.
     AxisIndex,
-    /// A time constant (`time_constant_s`, `accel_lpf_s`) is not finite and > 0.
+    /// A time constant (`time_constant_s`, `accel_lpf`) is not finite and > 0.
     TimeConstant,
     /// The acceleration gate is not finite and > 0.
     AccelGate,

@@ -14,7 +14,8 @@
 //! * [`rotation`]: beyond the article, a trig-free rotation update ([`Rotation`]).
 //! * [`stages`]: optional stages, zero-sized when off: gyro bias (at rest, or tracked at
 //!   rest and in motion), trapezoid rule, acceleration gate (on `|Racc|`, or rejection
-//!   against the gyro with recovery), range check, accelerometer low-pass.
+//!   against the gyro with recovery), range check, accelerometer low-pass (first or second
+//!   order).
 //! * [`presets`]: the named configurations; [`config`]: settings chosen at run time.
 //! * [`qmath`]: the fixed-point kernels (CORDIC atan2 and sin/cos, square roots).
 //! * [`angles`]: roll and pitch, the gravity vector and the linear acceleration.
@@ -84,14 +85,16 @@ pub mod time;
 pub mod units;
 
 pub use article::{Article, AxisMap, Form, GyroChannel};
-pub use config::{AnyBias, AnyMode, BiasConfig, Config, DynEstimator, DynGate, ModeConfig};
+pub use config::{
+    AnyBias, AnyLowPass, AnyMode, BiasConfig, Config, DynEstimator, DynGate, LowPass, ModeConfig,
+};
 pub use error::{ConfigError, ReadingError};
 pub use estimator::{Estimator, Mode, Output, TiltFilter, Weight};
 pub use rotation::Rotation;
 pub use scalar::{Coef, Scalar, Value};
 pub use stages::{
-    AccelGate, AccelLowPass, AccelRejection, BiasEstimator, BiasTracker, BiasTracking, GyroBias,
-    RangeCheck, Rejection, SensorRange, Trapezoid,
+    AccelGate, AccelLowPass, AccelLowPass2, AccelRejection, BiasEstimator, BiasTracker,
+    BiasTracking, GyroBias, RangeCheck, Rejection, SensorRange, Trapezoid,
 };
 pub use time::{TickClock, TimeStep};
 

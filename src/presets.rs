@@ -13,27 +13,28 @@
 //! ```
 
 use crate::article::{Article, AxisMap, Form};
-use crate::config::{BiasConfig, Config, ModeConfig};
+use crate::config::{BiasConfig, Config, LowPass, ModeConfig};
 use crate::error::ConfigError;
 use crate::estimator::{Estimator, TiltFilter, Weight};
 use crate::rotation::Rotation;
 use crate::scalar::Scalar;
 use crate::stages::{
-    AccelLowPass, BiasEstimator, BiasTracker, BiasTracking, GyroBias, RangeCheck, SensorRange,
+    AccelLowPass2, BiasEstimator, BiasTracker, BiasTracking, GyroBias, RangeCheck, SensorRange,
 };
 
 /// The article's method (either form) with no stage.
 pub type ArticleSeed<T> = Estimator<T, Article<T>>;
 /// The rotation update with no stage.
 pub type PlainRotation<T> = Estimator<T, Rotation<T>>;
-/// The rotation update with the gyro bias and the accelerometer low-pass
+/// The rotation update with the gyro bias and the second-order accelerometer low-pass
 /// ([`Config::ROTATION`]).
-pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, (), (), AccelLowPass<T>>;
+pub type Tuned<T> = Estimator<T, Rotation<T>, BiasEstimator<T>, (), (), AccelLowPass2<T>>;
 
 /// The recommended estimator: the rotation update with the bias tracked at rest and in
-/// motion, the range check and the accelerometer low-pass ([`Config::RECOMMENDED`]).
+/// motion, the range check and the second-order accelerometer low-pass
+/// ([`Config::RECOMMENDED`]).
 pub type Recommended<T> =
-    Estimator<T, Rotation<T>, BiasTracker<T>, (), RangeCheck<T>, AccelLowPass<T>>;
+    Estimator<T, Rotation<T>, BiasTracker<T>, (), RangeCheck<T>, AccelLowPass2<T>>;
 
 // The settings of every preset, written once: the typed builders below read them, and
 // `Preset::config` (hence `Config::ARTICLE`, `Config::ROTATION`, `Config::RECOMMENDED`)
@@ -46,7 +47,7 @@ const ARTICLE: Config = Config {
     trapezoid: false,
     gyro_bias: None,
     accel_gate_g: None,
-    accel_lpf_s: None,
+    accel_lpf: None,
     rejection: None,
     sensor_range: None,
 };
@@ -77,11 +78,12 @@ const ROTATION: Config = Config {
 /// [`tuned`]: tuned on the five BROAD trials (docs/BEYOND.md). Each gyro sample is
 /// integrated over the period it ends (no trapezoid rule): a MEMS gyro's sample is its rate
 /// averaged over the period before it, behind its own low-pass, and the mean with the previous
-/// sample would delay the turn by another half period.
+/// sample would delay the turn by another half period. The low-pass is the second-order one
+/// ([`AccelLowPass2`]): with `τ = 2 s` and `τ_l = 1.5 s`, `ω₀ = 0.58 rad/s` and `ζ = 0.43`.
 const TUNED: Config = Config {
-    weight: Weight::TimeConstant(1.0),
+    weight: Weight::TimeConstant(2.0),
     gyro_bias: Some(BiasConfig::AtRest(GyroBias::DEFAULT)),
-    accel_lpf_s: Some(1.5),
+    accel_lpf: Some(LowPass::SecondOrder(1.5)),
     ..ROTATION
 };
 
@@ -109,7 +111,7 @@ const fn stage_free(c: Config) -> bool {
     !c.trapezoid
         && c.gyro_bias.is_none()
         && c.accel_gate_g.is_none()
-        && c.accel_lpf_s.is_none()
+        && c.accel_lpf.is_none()
         && c.rejection.is_none()
         && c.sensor_range.is_none()
 }
@@ -146,18 +148,18 @@ pub const fn rotation<T: Scalar>() -> Result<PlainRotation<T>, ConfigError> {
 }
 const _: () = assert!(matches!(ROTATION.mode, ModeConfig::Rotation) && stage_free(ROTATION));
 
-/// The rotation update tuned on the five BROAD trials (docs/BEYOND.md): `τ = 1 s`, the
-/// accelerometer low-passed with 1.5 s in the gyro-turned frame, gyro bias estimation with
-/// its defaults.
+/// The rotation update tuned on the five BROAD trials (docs/BEYOND.md): `τ = 2 s`, the
+/// accelerometer low-passed with 1.5 s in the gyro-turned frame and corrected toward the
+/// estimate (one second-order low-pass), gyro bias estimation with its defaults.
 pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
     /// The settings of [`Tuned`]'s stages (a compile error if the preset has others).
     const BIAS: GyroBias = match TUNED.gyro_bias {
         Some(BiasConfig::AtRest(b)) => b,
         _ => panic!("the tuned preset estimates the bias at rest"),
     };
-    const LOWPASS_S: f64 = match TUNED.accel_lpf_s {
-        Some(s) => s,
-        None => panic!("the tuned preset low-passes the accelerometer"),
+    const LOWPASS_S: f64 = match TUNED.accel_lpf {
+        Some(LowPass::SecondOrder(s)) => s,
+        _ => panic!("the tuned preset low-passes the accelerometer to second order"),
     };
     let est = match Estimator::new(Rotation::new(), TUNED.weight) {
         Ok(e) => e,
@@ -167,7 +169,7 @@ pub const fn tuned<T: Scalar>() -> Result<Tuned<T>, ConfigError> {
         Ok(b) => b,
         Err(e) => return Err(e),
     };
-    let lowpass = match AccelLowPass::new(LOWPASS_S) {
+    let lowpass = match AccelLowPass2::new(LOWPASS_S) {
         Ok(l) => l,
         Err(e) => return Err(e),
     };
@@ -182,9 +184,9 @@ const _: () = assert!(
 );
 
 /// The recommended preset, for a device that may start in motion and for readings that may
-/// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 1 s`, low-pass 1.5 s,
-/// each gyro sample over the period it ends) with the gyro bias tracked at rest (gyro and accelerometer steadiness) and
-/// in motion ([`BiasTracking::DEFAULT`]), and the range check for ±16 g and ±2000 deg/s
+/// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 2 s`, the second-order
+/// low-pass with 1.5 s, each gyro sample over the period it ends) with the gyro bias tracked
+/// at rest (gyro and accelerometer steadiness) and in motion ([`BiasTracking::DEFAULT`]), and the range check for ±16 g and ±2000 deg/s
 /// ([`SensorRange::DEFAULT`]): `Output` flags over-range readings and whether the bias is
 /// calibrated. Results on the BROAD trials and the scenario suite: docs/BEYOND.md.
 pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
@@ -197,9 +199,9 @@ pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
         Some(r) => r,
         None => panic!("the recommended preset checks the sensor range"),
     };
-    const LOWPASS_S: f64 = match RECOMMENDED.accel_lpf_s {
-        Some(s) => s,
-        None => panic!("the recommended preset low-passes the accelerometer"),
+    const LOWPASS_S: f64 = match RECOMMENDED.accel_lpf {
+        Some(LowPass::SecondOrder(s)) => s,
+        _ => panic!("the recommended preset low-passes the accelerometer to second order"),
     };
     let est = match Estimator::new(Rotation::new(), RECOMMENDED.weight) {
         Ok(e) => e,
@@ -213,7 +215,7 @@ pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
         Ok(r) => r,
         Err(e) => return Err(e),
     };
-    let lowpass = match AccelLowPass::new(LOWPASS_S) {
+    let lowpass = match AccelLowPass2::new(LOWPASS_S) {
         Ok(l) => l,
         Err(e) => return Err(e),
     };

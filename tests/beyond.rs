@@ -6,7 +6,9 @@ mod common;
 
 use common::{angle_deg, norm};
 use fixed::types::{I16F16, I4F12, I4F28};
-use inclino::{Config, ConfigError, DynEstimator, GyroBias, ModeConfig, Scalar, TimeStep, Weight};
+use inclino::{
+    Config, ConfigError, DynEstimator, GyroBias, LowPass, ModeConfig, Scalar, TimeStep, Weight,
+};
 
 fn rot() -> Config {
     Config {
@@ -207,9 +209,9 @@ fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
     // Level sensor shaken sideways at 2 Hz with 0.5 g: the raw accelerometer
     // swings by ±27 degrees, the low-passed vote by much less.
     let dt_s = inclino_data::BROAD_DT_S;
-    let run = |lpf: Option<f64>| {
+    let run = |lpf: Option<LowPass>| {
         let cfg = Config {
-            accel_lpf_s: lpf,
+            accel_lpf: lpf,
             weight: Weight::TimeConstant(0.2),
             ..Config::rotation()
         };
@@ -226,11 +228,13 @@ fn low_pass_in_the_turned_frame_rejects_linear_acceleration() {
         worst
     };
     let raw = run(None);
-    let filtered = run(Some(1.0));
-    assert!(
-        filtered < raw / 4.0,
-        "raw {raw} deg, filtered {filtered} deg"
-    );
+    for lpf in [LowPass::FirstOrder(1.0), LowPass::SecondOrder(1.0)] {
+        let filtered = run(Some(lpf));
+        assert!(
+            filtered < raw / 4.0,
+            "raw {raw} deg, {lpf:?} {filtered} deg"
+        );
+    }
 }
 
 #[test]
@@ -253,7 +257,7 @@ fn bad_settings_of_the_new_modes_are_rejected() {
     );
     assert_eq!(
         e(Config {
-            accel_lpf_s: Some(-1.0),
+            accel_lpf: Some(LowPass::FirstOrder(-1.0)),
             ..r
         }),
         Some(ConfigError::TimeConstant)
@@ -350,4 +354,98 @@ fn rotation_mode_cross_product_cannot_saturate_in_a_8_format() {
         .rest;
     let got = step(&mut q);
     assert!(angle_deg(got, want) < 1e-5, "{got:?} vs {want:?}");
+}
+
+/// The rotation mode with the weight `τ = tau` s and the low-pass `lpf`, no other stage.
+fn with_lowpass(tau: f64, lpf: LowPass) -> Config {
+    Config {
+        mode: ModeConfig::Rotation,
+        weight: Weight::TimeConstant(tau),
+        accel_lpf: Some(lpf),
+        ..Config::default()
+    }
+}
+
+/// The angle from level, rad, after 60 s at 100 Hz of a still, level sensor whose gyro reads
+/// a bias of `eps` rad/s about x that no stage corrects.
+fn drift_lag<T: Scalar>(cfg: &Config, eps: f64) -> f64 {
+    let mut est = cfg.build::<T>().unwrap();
+    let dt = TimeStep::from_hz(100).unwrap();
+    let up = [0.0, 0.0, 1.0].map(T::from_f64);
+    let gyro = [eps, 0.0, 0.0].map(T::from_f64);
+    for _ in 0..6000 {
+        est.update(up, gyro, dt);
+    }
+    angle_deg(est.rest().map(T::to_f64), [0.0, 0.0, 1.0]).to_radians()
+}
+
+#[test]
+fn second_order_low_pass_follows_a_steady_drift_with_a_shorter_lag() {
+    // With the weight τ and a low-pass τ_l, a steady drift ε (small angles) leaves the
+    // estimate ε·τ_l behind with the second-order low-pass and ε·(τ + τ_l) behind with the
+    // first-order one (AccelLowPass2's documentation).
+    let (tau, tl, eps) = (2.0, 1.5, 0.01);
+    for (lpf, predicted) in [
+        (LowPass::SecondOrder(tl), eps * tl),
+        (LowPass::FirstOrder(tl), eps * (tau + tl)),
+    ] {
+        let cfg = with_lowpass(tau, lpf);
+        for (name, lag) in [
+            ("f64", drift_lag::<f64>(&cfg, eps)),
+            ("I16F16", drift_lag::<I16F16>(&cfg, eps)),
+        ] {
+            assert!(
+                (lag / predicted - 1.0).abs() < 0.02,
+                "{lpf:?} {name}: lag {lag:.5} rad, predicted {predicted:.5}"
+            );
+        }
+    }
+}
+
+/// The largest angle from level, degrees, and when it happens, s, after the accelerometer
+/// tilts by `step_deg` about x from a level start (100 Hz, 30 s, gyro zero).
+fn step_peak<T: Scalar>(cfg: &Config, step_deg: f64) -> (f64, f64) {
+    let mut est = cfg.build::<T>().unwrap();
+    let dt = TimeStep::from_hz(100).unwrap();
+    est.update([0.0, 0.0, 1.0].map(T::from_f64), [T::ZERO; 3], dt);
+    let (s, c) = step_deg.to_radians().sin_cos();
+    let tilted = [0.0, s, c].map(T::from_f64);
+    let (mut peak, mut at) = (0.0f64, 0.0);
+    for n in 1..=3000 {
+        let out = est.update(tilted, [T::ZERO; 3], dt);
+        let a = angle_deg(out.rest.map(T::to_f64), [0.0, 0.0, 1.0]);
+        if a > peak {
+            (peak, at) = (a, n as f64 / 100.0);
+        }
+    }
+    (peak, at)
+}
+
+#[test]
+fn second_order_low_pass_has_the_damping_it_documents() {
+    // τ = 2 s, τ_l = 1.5 s: ζ = ½·√(τ_l/τ) = 0.433, ω₀ = 1/√(τ·τ_l) = 0.577 rad/s. A step
+    // overshoots by exp(−πζ/√(1 − ζ²)) = 22.1 %, at π/(ω₀·√(1 − ζ²)) = 6.04 s; the two
+    // first-order low-passes in a row do not overshoot.
+    let (tau, tl) = (2.0f64, 1.5f64);
+    let zeta = 0.5 * (tl / tau).sqrt();
+    let w0 = 1.0 / (tau * tl).sqrt();
+    let damped = (1.0 - zeta * zeta).sqrt();
+    let overshoot = (-std::f64::consts::PI * zeta / damped).exp();
+    let peak_s = std::f64::consts::PI / (w0 * damped);
+    let second = with_lowpass(tau, LowPass::SecondOrder(tl));
+    for (name, (peak, at)) in [
+        ("f64", step_peak::<f64>(&second, 10.0)),
+        ("I16F16", step_peak::<I16F16>(&second, 10.0)),
+    ] {
+        assert!(
+            (peak / 10.0 - 1.0 - overshoot).abs() < 0.01,
+            "{name}: peak {peak:.3} deg, predicted overshoot {overshoot:.3}"
+        );
+        assert!(
+            (at - peak_s).abs() < 0.15,
+            "{name}: peak at {at} s, predicted {peak_s:.2}"
+        );
+    }
+    let (peak, _) = step_peak::<f64>(&with_lowpass(tau, LowPass::FirstOrder(tl)), 10.0);
+    assert!(peak <= 10.0 + 1e-6, "first order: peak {peak} deg");
 }

@@ -14,7 +14,8 @@ mod common;
 use common::{angle_deg, article_mode, article_mode_config, coef_of, norm, unit};
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::{
-    Config, ConfigError, DynEstimator, Form, GyroBias, ModeConfig, Scalar, TimeStep, Weight,
+    Config, ConfigError, DynEstimator, Form, GyroBias, LowPass, ModeConfig, Scalar, TimeStep,
+    Weight,
 };
 use proptest::prelude::*;
 use proptest::test_runner::{Config as PtConfig, FileFailurePersistence};
@@ -204,7 +205,7 @@ fn estimator<T: Scalar>(c: &Case) -> (DynEstimator<T>, TimeStep<T>) {
             article_mode_config(c.form, 0.01)
         },
         weight: weight(c.w, c.time_constant),
-        accel_lpf_s: c.lpf,
+        accel_lpf: c.lpf.map(LowPass::FirstOrder),
         trapezoid: c.trapezoid,
         ..Config::default()
     };
@@ -332,13 +333,15 @@ macro_rules! properties {
                     trapezoid in any::<bool>(),
                     rot in any::<bool>(),
                     extras in (prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..1e3f64), prop::option::of(1e-3..10.0f64), any::<bool>()),
+                    second in any::<bool>(),
                 ) {
                     let (time_constant_s, accel_lpf_s, accel_gate_g, bias) = extras;
                     let form = if form { Form::CotSec } else { Form::SinTan };
                     let cfg = Config {
                         mode: if rot { ModeConfig::Rotation } else { article_mode_config(form, thr) },
                         weight: weight(w, time_constant_s),
-                        trapezoid, accel_lpf_s, accel_gate_g,
+                        trapezoid, accel_gate_g,
+                        accel_lpf: accel_lpf_s.map(|t| if second { LowPass::SecondOrder(t) } else { LowPass::FirstOrder(t) }),
                         gyro_bias: bias.then(|| GyroBias::default().into()),
                         ..Config::ARTICLE
                     };

@@ -12,11 +12,11 @@ use fixed::types::{I16F16, I6F10, I8F24};
 use inclino::Config;
 
 /// docs/BEYOND.md: `Config::rotation()` in f64, RMSE over motion per trial, degrees.
-const PUBLISHED_F64: [f64; 5] = [0.570, 1.531, 0.596, 0.727, 1.222];
+const PUBLISHED_F64: [f64; 5] = [0.532, 1.404, 0.619, 0.495, 1.098];
 /// docs/BEYOND.md: deviation from the own f64 run over all five trials, RMS degrees
-/// (published 0.00112, 0.00000, 0.06873; asserted rounded up at the first digit, the
+/// (published 0.00092, 0.00000, 0.06131; asserted rounded up at the first digit, the
 /// I8F24 one at 0.00001).
-const DEV_I16F16: f64 = 0.002;
+const DEV_I16F16: f64 = 0.001;
 const DEV_I8F24: f64 = 0.00001;
 const DEV_I6F10: f64 = 0.07;
 

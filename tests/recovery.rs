@@ -5,7 +5,7 @@
 //! asserts the estimate comes back within 1°.
 
 use fixed::types::{I16F16, I4F12, I5F11, I6F10};
-use inclino::{Config, ModeConfig, Scalar, TimeStep, Weight};
+use inclino::{Config, LowPass, ModeConfig, Scalar, TimeStep, Weight};
 
 fn angle_deg<T: Scalar>(v: [T; 3], w: [f64; 3]) -> f64 {
     let v = v.map(|c| c.to_f64());
@@ -78,7 +78,8 @@ fn float_low_pass_recovers_after_a_long_fast_spin() {
     }
     let up = [0.0, 0.0, 1.0];
     let n = steps_to_recover(&mut est, up, dt, 10_000);
-    // τ = 1 s at 50 Hz; the low-pass 1.5 s: 3 τ + 1 s = 250 steps.
+    // Within 5 s at 50 Hz (250 steps; the preset's τ = 2 s and its bias stage's tilt at rest
+    // bring it back sooner: measured 0, the gate kept the state).
     assert!(n.is_some_and(|n| n <= 250), "{n:?} steps");
 }
 
@@ -129,8 +130,8 @@ fn rotation_leaves_the_antipode() {
         }
         None
     }
-    // τ = 1 s, low-pass 1.5 s, bias start-up 1 s: well within 3 τ + 1 s = 400 steps
-    // for the low-pass to follow and the estimate to turn over.
+    // τ = 2 s, low-pass 1.5 s, bias start-up 1 s: the bias stage's tilt at rest turns the
+    // estimate over in about 1 s (measured 97 to 110 steps), within 10 s.
     for (name, n) in [
         ("f32", run::<f32>()),
         ("I16F16", run::<I16F16>()),
@@ -335,7 +336,7 @@ fn tilt_at_rest_recovers_within_three_tau_plus_one_second() {
                             mode,
                             weight,
                             gyro_bias: Some(bias),
-                            accel_lpf_s: lpf,
+                            accel_lpf: lpf.map(LowPass::FirstOrder),
                             rejection,
                             ..Config::ARTICLE
                         };

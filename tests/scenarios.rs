@@ -19,17 +19,17 @@ use robust_common::{max_error_after, rmse_moving, run, shared_broad, Trace};
 
 /// `(scenario, measured RMSE f64, measured RMSE I16F16)`, degrees, recommended preset.
 const MEASURED: [(&str, f64, f64); 11] = [
-    ("still_then_moving", 0.651, 0.651),
-    ("moving_start", 3.602, 3.602),
-    ("acc_gain_offset", 3.371, 3.372),
-    ("gyro_bias_drift", 2.102, 2.101),
-    ("vibration_40hz", 0.647, 0.647),
-    ("fast_spin", 0.576, 0.575),
-    ("rate_50hz", 0.689, 0.689),
-    ("rate_100hz", 0.672, 0.672),
-    ("rate_285hz", 0.683, 0.683),
-    ("rate_1000hz", 0.715, 0.716),
-    ("walking", 0.257, 0.258),
+    ("still_then_moving", 0.399, 0.399),
+    ("moving_start", 3.973, 3.973),
+    ("acc_gain_offset", 3.830, 3.830),
+    ("gyro_bias_drift", 1.659, 1.659),
+    ("vibration_40hz", 0.401, 0.401),
+    ("fast_spin", 0.520, 0.519),
+    ("rate_50hz", 0.429, 0.429),
+    ("rate_100hz", 0.409, 0.409),
+    ("rate_285hz", 0.433, 0.433),
+    ("rate_1000hz", 0.496, 0.496),
+    ("walking", 0.209, 0.209),
 ];
 
 /// The measured value plus the margin of the module doc.
@@ -222,11 +222,11 @@ fn recommended_on_broad() {
     };
     // (trial, f64, I16F16), measured by examples/robust.rs.
     let measured = [
-        ("01", 0.566, 0.566),
-        ("08", 1.517, 1.518),
-        ("24", 0.676, 0.677),
-        ("15", 0.747, 0.747),
-        ("28", 1.243, 1.243),
+        ("01", 0.531, 0.530),
+        ("08", 1.400, 1.401),
+        ("24", 0.692, 0.692),
+        ("15", 0.497, 0.497),
+        ("28", 1.102, 1.102),
     ];
     for (t, (name, m64, m16)) in trials.iter().zip(measured) {
         assert_eq!(t.name, name);

@@ -9,7 +9,8 @@ use std::time::Instant;
 use fixed::types::{I16F16, I4F12, I4F28, I6F10, I8F24};
 use inclino::presets::Preset;
 use inclino::{
-    AxisMap, BiasConfig, Config, DynEstimator, Form, GyroBias, ModeConfig, Scalar, TimeStep, Weight,
+    AxisMap, BiasConfig, Config, DynEstimator, Form, GyroBias, LowPass, ModeConfig, Scalar,
+    TimeStep, Weight,
 };
 
 use crate::data::Recording;
@@ -161,8 +162,10 @@ impl Variant {
         if let Some(g) = c.accel_gate_g {
             v.push(format!("gate={g}g"));
         }
-        if let Some(l) = c.accel_lpf_s {
-            v.push(format!("lpf={l}s"));
+        match c.accel_lpf {
+            Some(LowPass::FirstOrder(l)) => v.push(format!("lpf={l}s")),
+            Some(LowPass::SecondOrder(l)) => v.push(format!("lpf2={l}s")),
+            None => {}
         }
         if let Some(BiasConfig::Tracking(_)) = c.gyro_bias {
             v.push("tracker=on".into());
@@ -282,10 +285,10 @@ pub fn grid() -> Vec<Variant> {
         r.with(|c| c.trapezoid = true),
         r1,
         r1.with(|c| c.gyro_bias = Some(GyroBias::default().into())),
-        r1.with(|c| c.accel_lpf_s = Some(1.5)),
+        r1.with(|c| c.accel_lpf = Some(LowPass::FirstOrder(1.5))),
         r1.with(|c| c.accel_gate_g = Some(0.1)),
         tuned.with(|c| c.gyro_bias = None),
-        tuned.with(|c| c.accel_lpf_s = None),
+        tuned.with(|c| c.accel_lpf = None),
         tuned,
         Variant::recommended(),
     ]

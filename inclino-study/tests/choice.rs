@@ -96,7 +96,7 @@ fn the_text_table_stays_aligned_for_long_labels() {
     let rows = vec![
         vec!["a".to_string(), "1.5".to_string()],
         vec![
-            "tau=1s trap=on bias=on lpf=1.5s (Config::rotation())".to_string(),
+            "tau=2s trap=off bias=on lpf2=1.5s (Config::rotation())".to_string(),
             "12.25".to_string(),
         ],
     ];

@@ -20,23 +20,54 @@ pub struct AccelLowPass<T: Scalar> {
 impl<T: Scalar> AccelLowPass<T> {
     /// A low-pass of time constant `tau_s`, s (finite, > 0).
     pub const fn new(tau_s: f64) -> Result<Self, ConfigError> {
-        if !(tau_s.is_finite() && tau_s > 0.0) {
-            return Err(ConfigError::TimeConstant);
-        }
-        match Coef::from_f64(1.0 / tau_s) {
-            Some(rate) => Ok(AccelLowPass {
+        match rate_of(tau_s) {
+            Ok(rate) => Ok(AccelLowPass {
                 rate,
                 k: Coef::ZERO,
                 state: [T::ACC_ZERO, T::ACC_ZERO, T::ACC_ONE],
             }),
-            None => Err(ConfigError::NotRepresentable),
+            Err(e) => Err(e),
         }
+    }
+}
+
+/// `1/τ`, per second, of a low-pass time constant `tau_s`, s (finite, > 0).
+pub(super) const fn rate_of<T: Scalar>(tau_s: f64) -> Result<Coef<T>, ConfigError> {
+    if !(tau_s.is_finite() && tau_s > 0.0) {
+        return Err(ConfigError::TimeConstant);
+    }
+    match Coef::from_f64(1.0 / tau_s) {
+        Some(rate) => Ok(rate),
+        None => Err(ConfigError::NotRepresentable),
     }
 }
 
 /// The largest component a filtered accelerometer vector keeps, g (a sustained 4 g is not
 /// gravity plus a slow acceleration).
 const LIMIT_G: i32 = 4;
+
+/// The filtered vector `lpf` (g) as the format, restarted where it has lost its meaning: the
+/// second-order turn lengthens it by about |ω·T|⁴/8 per step, and a float can overflow, so a
+/// vector beyond [`LIMIT_G`] (or not finite) restarts from the sample `accel` (or from `rest`,
+/// `Rest(n−1)`, when there is no valid sample).
+#[inline(always)]
+pub(super) fn restart_if_lost<T: Scalar>(
+    lpf: &mut [T::Acc; 3],
+    rest: [T; 3],
+    accel: [T; 3],
+    unit: Option<[T; 3]>,
+) -> [T; 3] {
+    let limit = const { Value::saturating_int(LIMIT_G) };
+    let mut now = map3(*lpf, T::from_acc);
+    if !within(now, limit) {
+        now = match unit {
+            Some(_) if within(accel, limit) => accel,
+            _ => rest,
+        };
+        *lpf = map3(now, T::to_acc);
+    }
+    now
+}
 
 impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
     fn turns(&self) -> bool {
@@ -65,18 +96,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         if let Some(w) = w {
             lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
         }
-        // The second-order turn lengthens the vector by about |ω·T|⁴/8 per step, and a
-        // float can overflow: a filtered vector beyond LIMIT g (or not finite) has lost its
-        // meaning, and restarts from the sample (or from Rest when there is none).
-        let limit = const { Value::saturating_int(LIMIT_G) };
-        let mut now = map3(lpf, T::from_acc);
-        if !within(now, limit) {
-            now = match unit {
-                Some(_) if within(accel, limit) => accel,
-                _ => rest,
-            };
-            lpf = map3(now, T::to_acc);
-        }
+        let now = restart_if_lost(&mut lpf, rest, accel, unit);
         let vote = if usable {
             let [n0, n1, n2] = now;
             let [a0, a1, a2] = accel;

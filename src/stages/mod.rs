@@ -5,7 +5,9 @@
 //! * [`GyroStage`]: the gyro bias ([`BiasEstimator`]);
 //! * [`Integration`]: the integration rule ([`Trapezoid`]);
 //! * [`Gate`]: acceleration gating ([`AccelGate`]);
-//! * [`AccelFilter`]: the accelerometer low-pass in the gyro-turned frame ([`AccelLowPass`]).
+//! * [`AccelFilter`]: the accelerometer low-pass in the gyro-turned frame ([`AccelLowPass`],
+//!   and [`AccelLowPass2`], which with the estimator's weight makes one second-order
+//!   low-pass).
 //!
 //! Beyond those, for the field: [`BiasTracker`] (a [`GyroStage`]: the bias from a rest
 //! detector on the gyro alone and, in motion, from the accelerometer's disagreement),
@@ -30,6 +32,7 @@
 mod bias;
 mod gate;
 mod lowpass;
+mod lowpass2;
 mod range;
 mod rejection;
 mod tracking;
@@ -38,6 +41,7 @@ mod trapezoid;
 pub use bias::{BiasEstimator, GyroBias};
 pub use gate::AccelGate;
 pub use lowpass::AccelLowPass;
+pub use lowpass2::AccelLowPass2;
 pub use range::{RangeCheck, SensorRange};
 pub use rejection::{AccelRejection, Rejection};
 pub use tracking::{BiasTracker, BiasTracking};

@@ -19,6 +19,7 @@ use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::units::{AnalogChannel, Converter, Converter3, DigitalChannel};
 use inclino::{
     AccelGate, AccelLowPass, Article, AxisMap, BiasConfig, BiasEstimator, Config, Estimator, Form,
+    LowPass,
     GyroBias, GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep,
     Trapezoid, Weight,
 };
@@ -239,7 +240,11 @@ fn entry_points<T: Scalar>(s: &mut Src) {
             None
         },
         accel_gate_g: s.opt(),
-        accel_lpf_s: s.opt(),
+        accel_lpf: match s.opt() {
+            Some(t) if s.bool() => Some(LowPass::SecondOrder(t)),
+            Some(t) => Some(LowPass::FirstOrder(t)),
+            None => None,
+        },
         rejection: if s.bool() {
             Some(Rejection {
                 max_angle_deg: s.f64(),
