@@ -48,16 +48,16 @@ const LIMIT_G: i32 = 4;
 
 /// The filtered vector `lpf` (g) as the format, restarted where it has lost its meaning: the
 /// second-order turn lengthens it by about |ω·T|⁴/8 per step, and a float can overflow, so a
-/// vector beyond [`LIMIT_G`] (or not finite) restarts from the sample `accel` (or from `rest`,
-/// `Rest(n−1)`, when there is no valid sample).
+/// vector with a component beyond `limit` (g: [`LIMIT_G`], or not finite) restarts from the
+/// sample `accel` (or from `rest`, `Rest(n−1)`, when there is no valid sample).
 #[inline(always)]
 pub(super) fn restart_if_lost<T: Scalar>(
     lpf: &mut [T::Acc; 3],
     rest: [T; 3],
     accel: [T; 3],
     unit: Option<[T; 3]>,
+    limit: Value<T>,
 ) -> [T; 3] {
-    let limit = const { Value::saturating_int(LIMIT_G) };
     let mut now = map3(*lpf, T::from_acc);
     if !within(now, limit) {
         now = match unit {
@@ -96,7 +96,8 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         if let Some(w) = w {
             lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
         }
-        let now = restart_if_lost(&mut lpf, rest, accel, unit);
+        let limit = const { Value::saturating_int(LIMIT_G) };
+        let now = restart_if_lost(&mut lpf, rest, accel, unit, limit);
         let vote = if usable {
             let [n0, n1, n2] = now;
             let [a0, a1, a2] = accel;

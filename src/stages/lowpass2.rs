@@ -7,7 +7,13 @@ use super::AccelFilter;
 use crate::error::ConfigError;
 use crate::estimator::{turn, StepCoefs, Turn};
 use crate::qmath::copy3_avr;
-use crate::scalar::{map3, Coef, Scalar};
+use crate::scalar::{map3, Coef, Scalar, Value};
+
+/// The largest component the filtered vector keeps, g. Its length follows `|Racc|` (about
+/// 1 g); beyond 2 g it has lost its meaning (a mode that did not follow the vote let the
+/// correction wind it up), and it restarts from the sample. Below the ±4 formats' range, so
+/// that it is never held at their saturation.
+const LIMIT_G: i32 = 2;
 
 /// Low-passes the accelerometer in a frame turned with the gyro, as [`AccelLowPass`]
 /// does, but pulls its state `L` toward the sample by the sample's disagreement with the
@@ -89,7 +95,8 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass2<T> {
         if let Some(w) = w {
             lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
         }
-        let now = restart_if_lost(&mut lpf, rest, accel, unit);
+        let limit = const { Value::saturating_int(LIMIT_G) };
+        let now = restart_if_lost(&mut lpf, rest, accel, unit, limit);
         self.state = copy3_avr(&lpf);
         self.pending = None;
         if !usable {
@@ -101,6 +108,41 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass2<T> {
                 Some(copy3_avr(&u))
             }
             None => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::I3F13;
+
+    /// In a ±4 format a state saturated at a corner restarts from the sample at the next
+    /// vote, whatever `Rest` is: held there, the correction by `|L|·Rest` of a `Rest` far
+    /// from the corner (a mode that does not follow the vote) pushed it further out.
+    #[test]
+    fn a_saturated_state_restarts_from_the_sample() {
+        type T = I3F13;
+        let q = |v: [f64; 3]| v.map(T::saturating_from_num);
+        let mut lpf = AccelLowPass2::<T>::new(0.26).unwrap();
+        let dt = crate::TimeStep::<T>::from_hz(285).unwrap().coef();
+        let k = StepCoefs {
+            dt,
+            two_dt: dt.double(),
+            dt_q16: dt.to_q16(),
+            w_acc: Coef::ZERO,
+        };
+        lpf.retime(&k);
+        lpf.reset(q([-9.0, -9.0, 9.0])); // saturated: (−4, −4, 4) g
+        let rest = q([0.338, 0.815, -0.47]);
+        let sample = q([0.613, 0.784, -0.121]);
+        for _ in 0..3 {
+            let vote = lpf
+                .vote(rest, sample, Some(sample), true, None, &k)
+                .unwrap();
+            let [v, s] = [vote, sample].map(|x| x.map(|c| c.to_num::<f64>()));
+            let dot = v[0] * s[0] + v[1] * s[1] + v[2] * s[2];
+            assert!(dot > 0.999, "vote {v:?}");
         }
     }
 }
