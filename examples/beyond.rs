@@ -31,8 +31,7 @@ fn deviation(a: &[[f64; 3]], b: &[[f64; 3]]) -> (f64, f64) {
 #[derive(Clone, Copy, Debug)]
 struct Setting {
     tau: f64,
-    lpf: Option<f64>,
-    second_order: bool,
+    lpf: Option<LowPass>,
     gate: Option<f64>,
     bias: bool,
     trapezoid: bool,
@@ -43,26 +42,23 @@ impl Setting {
         Config {
             mode: ModeConfig::Rotation,
             weight: Weight::TimeConstant(self.tau),
-            accel_lpf: self.lpf.map(|t| {
-                if self.second_order {
-                    LowPass::SecondOrder(t)
-                } else {
-                    LowPass::FirstOrder(t)
-                }
-            }),
+            accel_lpf: self.lpf,
             accel_gate_g: self.gate,
             gyro_bias: self.bias.then(|| GyroBias::default().into()),
             trapezoid: self.trapezoid,
             ..Config::ROTATION
         }
     }
+    fn second_order(&self) -> bool {
+        matches!(self.lpf, Some(LowPass::SecondOrder(_)))
+    }
     fn label(&self) -> String {
         let o = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v}"));
         format!(
             "tau={} {}={} gate={} bias={} trap={}",
             self.tau,
-            if self.second_order { "lpf2" } else { "lpf" },
-            o(self.lpf),
+            if self.second_order() { "lpf2" } else { "lpf" },
+            o(self.lpf.map(LowPass::tau_s)),
             o(self.gate),
             if self.bias { "on" } else { "off" },
             if self.trapezoid { "on" } else { "off" }
@@ -116,23 +112,22 @@ fn main() {
     // The grid, in f64, one thread per half.
     let mut grid = Vec::new();
     for tau in [1.0, 1.5, 2.0, 3.0, 5.0] {
-        for lpf in [None, Some(0.5), Some(0.75), Some(1.0), Some(1.5), Some(2.0)] {
-            for second_order in [false, true] {
-                if second_order && lpf.is_none() {
-                    continue;
-                }
-                for gate in [None, Some(0.5)] {
-                    for bias in [false, true] {
-                        for trapezoid in [false, true] {
-                            grid.push(Setting {
-                                tau,
-                                lpf,
-                                second_order,
-                                gate,
-                                bias,
-                                trapezoid,
-                            });
-                        }
+        let taus_l = [0.5, 0.75, 1.0, 1.5, 2.0];
+        let lpfs = [None]
+            .into_iter()
+            .chain(taus_l.map(|t| Some(LowPass::FirstOrder(t))))
+            .chain(taus_l.map(|t| Some(LowPass::SecondOrder(t))));
+        for lpf in lpfs {
+            for gate in [None, Some(0.5)] {
+                for bias in [false, true] {
+                    for trapezoid in [false, true] {
+                        grid.push(Setting {
+                            tau,
+                            lpf,
+                            gate,
+                            bias,
+                            trapezoid,
+                        });
                     }
                 }
             }
@@ -188,7 +183,7 @@ fn main() {
             s.lpf.is_none() && s.bias && !s.trapezoid
         }),
         ("+ low-pass in the gyro frame", &|s| {
-            s.bias && !s.trapezoid && !s.second_order
+            s.bias && !s.trapezoid && !s.second_order()
         }),
         (
             "+ the low-pass corrected toward the estimate (second order)",
@@ -271,8 +266,7 @@ fn main() {
             Weight::TimeConstant(t) => t,
             Weight::WGyro(_) => f64::NAN,
         },
-        lpf: preset.accel_lpf.map(LowPass::tau_s),
-        second_order: matches!(preset.accel_lpf, Some(LowPass::SecondOrder(_))),
+        lpf: preset.accel_lpf,
         gate: preset.accel_gate_g,
         bias: preset.gyro_bias.is_some(),
         trapezoid: preset.trapezoid,

@@ -186,9 +186,10 @@ const _: () = assert!(
 /// The recommended preset, for a device that may start in motion and for readings that may
 /// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 2 s`, the second-order
 /// low-pass with 1.5 s, each gyro sample over the period it ends) with the gyro bias tracked
-/// at rest (gyro and accelerometer steadiness) and in motion ([`BiasTracking::DEFAULT`]), and the range check for ±16 g and ±2000 deg/s
-/// ([`SensorRange::DEFAULT`]): `Output` flags over-range readings and whether the bias is
-/// calibrated. Results on the BROAD trials and the scenario suite: docs/BEYOND.md.
+/// at rest (gyro and accelerometer steadiness) and in motion ([`BiasTracking::DEFAULT`]), and
+/// the range check for ±16 g and ±2000 deg/s ([`SensorRange::DEFAULT`]): `Output` flags
+/// over-range readings and whether the bias is calibrated. Results on the BROAD trials and the
+/// scenario suite: docs/BEYOND.md.
 pub const fn recommended<T: Scalar>() -> Result<Recommended<T>, ConfigError> {
     /// The settings of [`Recommended`]'s stages (a compile error if the preset has others).
     const BIAS: BiasTracking = match RECOMMENDED.gyro_bias {

@@ -26,7 +26,7 @@ const LIMIT_G: i32 = 2;
 /// natural frequency `ω₀ = 1/√(τ·τ_l)` and damping `ζ = ½·√(τ_l/τ)` (for small angles and
 /// `|Racc| ≈ 1 g`), where [`AccelLowPass`] makes two first-order ones in a row. A steady
 /// drift of `ε` rad/s (an uncorrected gyro bias) leaves the estimate `ε·τ_l` behind instead
-/// of `ε·(τ + τ_l)`, and a linear acceleration is averaged over the same time.
+/// of `ε·(τ + τ_l)`.
 ///
 /// Each sample corrects `L` one step later, when `Rest` of its step is known (in the frame of
 /// that step, before the next turn): no second turn per step.

@@ -19,8 +19,7 @@ use inclino::stages::{BiasTracking, Rejection, SensorRange};
 use inclino::units::{AnalogChannel, Converter, Converter3, DigitalChannel};
 use inclino::{
     AccelGate, AccelLowPass, Article, AxisMap, BiasConfig, BiasEstimator, Config, Estimator, Form,
-    LowPass,
-    GyroBias, GyroChannel, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep,
+    GyroBias, GyroChannel, LowPass, ModeConfig, Rotation, Scalar, TickClock, TiltFilter, TimeStep,
     Trapezoid, Weight,
 };
 
