@@ -2,7 +2,8 @@
 # Where the cycles of one harness image go: runs the image (built as run-cost.sh builds it,
 # plus debug info, which does not change the code) with a per-instruction profile, and
 # prints the cycles spent per source line and per function (the innermost inlined frame,
-# and the library function it was inlined into), over the timed region.
+# and the library function it was inlined into), over the timed region, and how often per
+# step each call site runs (the calls the compiler did not inline).
 #
 # usage: mcu/profile.sh m0|avr IMAGE [TOP]     e.g. mcu/profile.sh avr est-i6f10-rotation
 #        (after mcu/run-cost.sh has installed the tools; needs python3)
@@ -30,7 +31,7 @@ m0)
         -semihosting-config enable=on,target=native \
         -plugin "$OUT/libm0cycles.so,start=$s,end=$e,profile=$prof" -d plugin -D "$OUT/$CHIP-$IMG.plugin" \
         -kernel "$elf" >/dev/null
-    a2l="llvm-addr2line"
+    a2l="llvm-addr2line" dis="llvm-objdump -d --no-show-raw-insn"
     ;;
 avr)
     AVR_OPT=${AVR_OPT:-$(sed -n '/^\[profile.avr\]/,/^\[/s/^opt-level = "\(.*\)"/\1/p' "$MCU/Cargo.toml")}
@@ -39,13 +40,19 @@ avr)
         CARGO_PROFILE_AVR_OPT_LEVEL=$AVR_OPT cargo build -q --profile avr --features "$feats")
     cp "$(ls "$MCU"/target/profile-avr/*/avr/avr-fw.elf 2>/dev/null || ls "$MCU"/target/profile-avr/*/avr/avr-fw)" "$elf"
     "$OUT/cycles" "$elf" atmega328p 4000000000 "$prof" >/dev/null
-    a2l="avr-addr2line"
+    a2l="avr-addr2line" dis="avr-objdump -d"
     ;;
 *) echo "chip: m0 or avr" >&2; exit 2 ;;
 esac
-python3 - "$elf" "$prof" "$a2l" "$TOP" <<'PY' | tee "$OUT/$CHIP-$IMG.txt"
+# The timed loop's sample count (bench-core's generated input table): each timed region
+# runs N − 1 steps.
+n=$(sed -n 's/^pub const N: usize = \([0-9]*\);/\1/p' \
+    "$(ls -t "$MCU"/target/profile-"$CHIP"/*/*/build/bench-core-*/out/inputs.rs | head -1)")
+$dis "$elf" > "$OUT/$CHIP-$IMG.dis"
+python3 - "$elf" "$prof" "$a2l" "$TOP" "$OUT/$CHIP-$IMG.dis" "${n:-0}" <<'PY' | tee "$OUT/$CHIP-$IMG.txt"
 import subprocess, sys, collections, os, re, shutil
 elf, prof, a2l, top = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+dis, n_samples = sys.argv[5], int(sys.argv[6])
 # Rust's v0 symbol names, which avr-addr2line (binutils 2.26) leaves mangled: demangled by
 # rustfilt or llvm-cxxfilt when either is installed; the typenum parameters of the fixed
 # types shortened to `N` (`fixed::FixedI16<N>`).
@@ -58,6 +65,11 @@ def tidy(names):
             names = out[:len(names)]
     tidied = []
     for n in names:
+        # Rust's legacy names (the Cortex-M0 build) keep their escapes and hash.
+        for esc, ch in (("$LT$", "<"), ("$GT$", ">"), ("$u20$", " "), ("$C$", ","),
+                        ("$RF$", "&"), ("$BP$", "*"), ("..", "::")):
+            n = n.replace(esc, ch)
+        n = re.sub(r"::h[0-9a-f]{16}$", "", n)
         n = re.sub(r"typenum::(bit::B[01]|uint::UTerm)", "N", n)
         prev = None
         while prev != n:
@@ -95,4 +107,23 @@ for title, cnt in (("per source line (innermost frame)", by_line),
     print(f"\n## {title}")
     for k, v in cnt.most_common(top):
         print(f"{v:>10} {100 * v / max(total, 1):5.1f}%  {k}")
+# Calls per call site: a call instruction's execution count in the profile, by caller and
+# callee as the disassembly names them (what was not inlined, and how often per step).
+count = {int(a, 16): int(n) for (a, n, c) in rows}
+calls, caller = collections.Counter(), None
+for line in open(dis):
+    m = re.match(r"^\s*([0-9a-f]+) <(.+)>:", line)
+    if m:
+        caller = m.group(2)
+        continue
+    m = re.match(r"^\s*([0-9a-f]+):.*\s(call|rcall|bl|blx)\s.*<([^>+]+)", line)
+    if m and caller and count.get(int(m.group(1), 16)):
+        calls[(m.group(3), caller)] += count[int(m.group(1), 16)]
+pairs = list(calls.items())
+names = tidy([x for (callee, who), _ in pairs for x in (callee, who)])
+steps = max(n_samples - 1, 1)
+print(f"\n## calls per call site, per step (the counts of both timed regions, the empty-step "
+      f"baseline and the stepper, over the {steps} steps of one)")
+for i in sorted(range(len(pairs)), key=lambda i: -pairs[i][1])[:top]:
+    print(f"{pairs[i][1] / steps:10.1f}  {names[2 * i][:70]}  <-  {names[2 * i + 1][:70]}")
 PY
