@@ -247,7 +247,8 @@ impl<T: Scalar> Mode<T> for Article<T> {
             None => (prev, self.unit.acc),
         };
         let acc = match vote {
-            Some(a) => UnitAcc::correct(acc, a, base, k.w_acc),
+            // The weight unrounded (`Coef::as_acc`): the article's method keeps its bits.
+            Some(a) => UnitAcc::correct(acc, a, base, k.w_acc.as_acc()),
             None => acc,
         };
         *rest = self.unit.settle(acc, base);

@@ -30,7 +30,7 @@
 
 use crate::error::ConfigError;
 use crate::qmath::{copy3, copy3_avr};
-use crate::scalar::{map3, Coef, Format, Scalar, Value};
+use crate::scalar::{map3, AccCoef, AccForm, Coef, Format, Scalar, Value};
 use crate::stages::{AccelFilter, Gate, GyroStage, Integration, Screen};
 use crate::time::TimeStep;
 
@@ -81,17 +81,79 @@ impl Weight {
 
 /// The coefficients of the current time step, shared by the mode and the stages
 /// (recomputed, in integer arithmetic for Q formats, only when the step changes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepCoefs<T: Scalar> {
     /// `T`, s.
     pub dt: Coef<T>,
-    /// `2T`, s.
-    pub two_dt: Coef<T>,
+    /// `2T`, s, as the accumulator multiply takes it (a turn's first-order term, of `ω/2`).
+    pub two_dt: AccCoef<T>,
     /// `T` as unsigned Q16.16 seconds (time counters).
     pub dt_q16: u32,
     /// The accelerometer's weight `1/(1 + wGyro)` (or `T/τ`); the gyro's is one minus it,
     /// applied as `Rgyro + wa·(Racc − Rgyro)`.
     pub w_acc: Coef<T>,
+    /// The weight in the accumulator multiply's form, where the format needs a second form
+    /// ([`StepCoefs::acc_w`]).
+    w_form: T::AccForm,
+}
+
+impl<T: Scalar> StepCoefs<T> {
+    /// The coefficients of a step `dt` with the accelerometer weight `w_acc` (the unit
+    /// tests'; the estimator follows its steps by [`StepCoefs::after`]).
+    #[cfg(test)]
+    pub(crate) fn new(dt: Coef<T>, w_acc: Coef<T>) -> Self {
+        StepCoefs {
+            dt,
+            two_dt: dt.double_for_acc(),
+            dt_q16: dt.to_q16().max(1),
+            w_acc,
+            w_form: AccForm::of(w_acc),
+        }
+    }
+
+    /// The coefficients of a step `dt` with the accelerometer weight `w_acc`, reusing the
+    /// weight's form from `prev` when the weight is the same (a constant weight).
+    #[inline(always)]
+    pub(crate) fn after(prev: &Self, dt: Coef<T>, w_acc: Coef<T>) -> Self {
+        StepCoefs {
+            dt,
+            two_dt: dt.double_for_acc(),
+            dt_q16: dt.to_q16().max(1),
+            w_acc,
+            w_form: if w_acc == prev.w_acc && prev.dt_q16 != 0 {
+                prev.w_form
+            } else {
+                AccForm::of(w_acc)
+            },
+        }
+    }
+
+    /// The same step with the accelerometer weight `w_acc`.
+    #[inline]
+    pub(crate) fn with_weight(&self, w_acc: Coef<T>) -> Self {
+        StepCoefs {
+            w_acc,
+            w_form: AccForm::of(w_acc),
+            ..*self
+        }
+    }
+
+    /// `T`, s, as the accumulator multiply takes it (a turn's second-order term): half of
+    /// [`StepCoefs::two_dt`]'s mantissa in the 32-bit formats (floored: at most one bit of
+    /// its 24 or more), the step itself otherwise.
+    #[inline(always)]
+    pub fn acc_dt(&self) -> AccCoef<T> {
+        match T::FORMAT {
+            Format::Fixed { bits, .. } if bits > 16 => self.two_dt.halved_mantissa(),
+            _ => AccCoef(self.dt),
+        }
+    }
+
+    /// The accelerometer's weight as the accumulator multiply takes it.
+    #[inline(always)]
+    pub fn acc_w(&self) -> AccCoef<T> {
+        self.w_form.get(self.w_acc)
+    }
 }
 
 /// The gyro rates of one step in the two forms a turn of a vector uses.
@@ -323,9 +385,10 @@ impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
             weight,
             k: StepCoefs {
                 dt: Coef::ZERO,
-                two_dt: Coef::ZERO,
+                two_dt: AccCoef::ZERO,
                 dt_q16: 0,
                 w_acc: Coef::ZERO,
+                w_form: <T::AccForm as AccForm<T>>::ZERO,
             },
             rest: [T::ZERO, T::ZERO, T::ONE],
             initialized: false,
@@ -427,12 +490,7 @@ where
             WeightCoef::Constant(w_acc) => w_acc,
             WeightCoef::PerSecond(rate) => rate.step_fraction(d),
         };
-        self.k = StepCoefs {
-            dt: d,
-            two_dt: d.double(),
-            dt_q16: d.to_q16().max(1),
-            w_acc,
-        };
+        self.k = StepCoefs::after(&self.k, d, w_acc);
         self.bias.retime(&self.k);
         self.lowpass.retime(&self.k);
     }
@@ -564,7 +622,7 @@ where
         let at_rest_k;
         let k = match rest_w {
             Some(w_acc) => {
-                at_rest_k = StepCoefs { w_acc, ..self.k };
+                at_rest_k = self.k.with_weight(w_acc);
                 &at_rest_k
             }
             None => &self.k,
@@ -729,7 +787,7 @@ impl<T: Scalar> UnitAcc<T> {
     /// `acc + w·(a − r)` per component, in the accumulator's precision.
     #[inline]
     #[cfg_attr(target_arch = "avr", optimize(speed))]
-    pub(crate) fn correct(acc: [T::Acc; 3], a: [T; 3], r: [T; 3], w: Coef<T>) -> [T::Acc; 3] {
+    pub(crate) fn correct(acc: [T::Acc; 3], a: [T; 3], r: [T; 3], w: AccCoef<T>) -> [T::Acc; 3] {
         let ([a0, a1, a2], [r0, r1, r2], [c0, c1, c2]) = (a, r, acc);
         [
             T::acc_mul_coef(c0, a0.sub_s(r0), w),
@@ -853,8 +911,8 @@ pub(crate) fn turn<T: Scalar>(
     v: [T::Acc; 3],
     now: [T; 3],
     w: &Turn<T>,
-    k1: Coef<T>,
-    k2: Coef<T>,
+    k1: AccCoef<T>,
+    k2: AccCoef<T>,
 ) -> [T::Acc; 3] {
     let [f0, f1, f2] = cross(now, w.half); // v × ω/2
     let [s0, s1, s2] = cross([f0, f1, f2], w.step);

@@ -93,7 +93,7 @@ impl<T: Scalar> Rotation<T> {
         let Some(w) = w else {
             let mut acc = self.unit.acc;
             if let Some(a) = vote {
-                acc = UnitAcc::correct(acc, a, r, k.w_acc);
+                acc = UnitAcc::correct(acc, a, r, k.acc_w());
             }
             *rest = copy3_avr(&self.unit.settle(acc, r));
             return;
@@ -102,9 +102,9 @@ impl<T: Scalar> Rotation<T> {
         // accelerometer's correction toward the vote from Rgyro: `wg·Rgyro + wa·Racc`, the
         // article's weighted average; without a vote the estimate turns by the full
         // measured angle.
-        let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.dt);
+        let mut acc = turn(self.unit.acc, r, w, k.two_dt, k.acc_dt());
         if let Some(a) = vote {
-            acc = UnitAcc::correct(copy3_avr(&acc), a, map3(acc, T::from_acc), k.w_acc);
+            acc = UnitAcc::correct(copy3_avr(&acc), a, map3(acc, T::from_acc), k.acc_w());
         }
         *rest = copy3_avr(&self.unit.settle(acc, r));
     }
@@ -138,13 +138,7 @@ mod tests {
     }
 
     fn coefs<T: Scalar>(dt: f64, w_acc: f64) -> StepCoefs<T> {
-        let d = Coef::from_f64(dt).unwrap();
-        StepCoefs {
-            dt: d,
-            two_dt: d.double(),
-            dt_q16: d.to_q16(),
-            w_acc: Coef::from_f64(w_acc).unwrap(),
-        }
+        StepCoefs::new(Coef::from_f64(dt).unwrap(), Coef::from_f64(w_acc).unwrap())
     }
 
     /// One step of `Rotation<T>` from `rest`: the general step, or the type's kernel.

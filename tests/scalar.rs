@@ -42,8 +42,10 @@ fn coef_products<T: Scalar>(xs: impl Iterator<Item = T> + Clone, frac: i32, mant
     }
 }
 
-/// `acc_mul_coef` adds `x·k` with the accumulator's precision (guard bits), and
-/// `from_acc(to_acc(x)) == x`.
+/// `acc_mul_coef` adds `x·k` with the accumulator's precision (guard bits) and the
+/// coefficient's (`mant_bits` significant bits: 15 in the 16-bit formats, at least 24 in
+/// the 32-bit ones, whose accumulator coefficients trade up to 7 bits for a shift of whole
+/// bytes), and `from_acc(to_acc(x)) == x`.
 fn accumulators<T: Scalar>(
     xs: impl Iterator<Item = T> + Clone,
     frac: i32,
@@ -52,7 +54,7 @@ fn accumulators<T: Scalar>(
 ) {
     let acc_lsb = 2f64.powi(-(frac + guard));
     for k in SLOPES {
-        let c = Coef::<T>::from_f64(k).unwrap();
+        let c = Coef::<T>::from_f64(k).unwrap().for_acc();
         for x in xs.clone() {
             assert_eq!(T::from_acc(T::to_acc(x)), x);
             let base = T::to_acc(T::ONE.half());
@@ -71,7 +73,7 @@ fn accumulators<T: Scalar>(
     }
     // Many increments below an LSB add up: 10,000 × LSB/100 = 100 LSB.
     let lsb = 2f64.powi(-frac);
-    let c = Coef::<T>::from_f64(0.01).unwrap();
+    let c = Coef::<T>::from_f64(0.01).unwrap().for_acc();
     let mut a = T::to_acc(T::ZERO);
     let step = T::from_f64(lsb);
     for _ in 0..10_000 {
@@ -103,9 +105,9 @@ fn coefficient_products() {
 fn accumulator_products() {
     accumulators(all_i16(I4F12::from_bits), 12, 16, 15);
     accumulators(all_i16(I6F10::from_bits), 10, 16, 15);
-    accumulators(sweep_i32(I16F16::from_bits), 16, 32, 31);
-    accumulators(sweep_i32(I8F24::from_bits), 24, 32, 31);
-    accumulators(sweep_i32(I4F28::from_bits), 28, 32, 31);
+    accumulators(sweep_i32(I16F16::from_bits), 16, 32, 24);
+    accumulators(sweep_i32(I8F24::from_bits), 24, 32, 24);
+    accumulators(sweep_i32(I4F28::from_bits), 28, 32, 24);
 }
 
 /// normalize3 and normalize2: unit length within 2 LSB and the direction kept, for a smooth

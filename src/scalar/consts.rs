@@ -11,6 +11,8 @@
 //!   16-bit format cannot hold 1/285 s to better than 2 %; its 15-bit coefficient mantissa
 //!   can), for floats the value itself. A time step is a `Coef` (seconds), and every per-step
 //!   coefficient is a per-second `Coef` times the step: one integer multiply.
+//! * [`AccCoef<T>`]: a `Coef` in the form the accumulator multiply takes (in the 32-bit
+//!   formats a shift by whole bytes).
 //! * [`CountCoef<T>`]: `n · k + b` for integer sensor counts `n` (the unit conversion).
 //!
 //! The `from_f64` constructors do their floating-point arithmetic where they are evaluated: at
@@ -139,6 +141,81 @@ impl<T: Scalar> Value<T> {
     }
 }
 
+/// A [`Coef`] in the form [`Scalar::acc_mul_coef`] takes it ([`Coef::for_acc`]). In the
+/// 32-bit formats the mantissa is rounded so that the accumulator's shift (`shift − 32`, the
+/// product's bits below the accumulator's LSB) is a whole number of bytes: 24 to 31
+/// significant bits, a relative error below 2^−24. On AVR the product's shift is then a
+/// choice of registers, not up to seven single-bit rounds over its eight bytes. Otherwise
+/// the coefficient itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AccCoef<T>(pub(crate) Coef<T>);
+
+impl<T: Scalar> AccCoef<T> {
+    /// Zero.
+    pub const ZERO: Self = AccCoef(Coef::ZERO);
+
+    /// Half the coefficient by its mantissa (floor; exact when even), the shift kept: the
+    /// same form.
+    #[inline(always)]
+    pub(crate) fn halved_mantissa(self) -> Self {
+        AccCoef(Coef::raw(self.0.mant >> 1, self.0.shift))
+    }
+}
+
+/// `round(m / 2^j)`, ties up, for `j` in `1..=7` (`|m| < 2^31`, so adding one cannot
+/// overflow). On AVR one constant shift per count (a run-time count is a loop there), in
+/// one function for every caller; elsewhere the plain shift.
+#[cfg_attr(target_arch = "avr", inline(never))]
+const fn round_off(m: i32, j: u32) -> i32 {
+    if !cfg!(target_arch = "avr") {
+        return ((m >> ((j - 1) & 31)) + 1) >> 1;
+    }
+    let m = match j {
+        1 => m + 1,
+        2 => (m >> 1) + 1,
+        3 => (m >> 2) + 1,
+        4 => (m >> 3) + 1,
+        5 => (m >> 4) + 1,
+        6 => (m >> 5) + 1,
+        _ => (m >> 6) + 1,
+    };
+    m >> 1
+}
+
+/// Where a format needs a second form of a step coefficient for the accumulator multiply
+/// ([`Coef::for_acc`] differs from the coefficient: the 32-bit formats), that form; `()`
+/// where it does not, so that the step's coefficients hold nothing more there.
+pub trait AccForm<T: Scalar>: Copy + core::fmt::Debug + PartialEq + Send + Sync + 'static {
+    /// The form of zero.
+    const ZERO: Self;
+    /// The form of `c`.
+    fn of(c: Coef<T>) -> Self;
+    /// The accumulator coefficient of `c`, whose form this is.
+    fn get(self, c: Coef<T>) -> AccCoef<T>;
+}
+
+impl<T: Scalar> AccForm<T> for () {
+    const ZERO: Self = ();
+    #[inline(always)]
+    fn of(_: Coef<T>) -> Self {}
+    #[inline(always)]
+    fn get(self, c: Coef<T>) -> AccCoef<T> {
+        AccCoef(c)
+    }
+}
+
+impl<T: Scalar> AccForm<T> for AccCoef<T> {
+    const ZERO: Self = AccCoef::ZERO;
+    #[inline(always)]
+    fn of(c: Coef<T>) -> Self {
+        c.for_acc()
+    }
+    #[inline(always)]
+    fn get(self, _: Coef<T>) -> AccCoef<T> {
+        self
+    }
+}
+
 /// Width of a fixed-point coefficient mantissa: one bit less than the format (a native
 /// multiply on the small chips: 16-bit formats multiply 16 × 16 → 32).
 const fn mant_bits(bits: u32) -> u32 {
@@ -197,6 +274,44 @@ impl<T: Scalar> Coef<T> {
             mant: (bits >> 32) as u32 as i32,
             shift: bits as u32,
             _t: PhantomData,
+        }
+    }
+
+    /// The coefficient as the accumulator multiply takes it: [`AccCoef`].
+    #[inline]
+    pub const fn for_acc(self) -> AccCoef<T> {
+        match T::FORMAT {
+            Format::Fixed { bits, .. } if bits > 16 && self.shift > bits => {
+                let j = (self.shift - bits) & 7;
+                if j == 0 {
+                    return AccCoef(self);
+                }
+                AccCoef(Self::raw(round_off(self.mant, j), self.shift - j))
+            }
+            _ => AccCoef(self),
+        }
+    }
+
+    /// The coefficient as it is, for the accumulator multiply: every coefficient is valid
+    /// there, [`Coef::for_acc`]'s only makes the 32-bit formats' shift cheaper. For a result
+    /// whose bits must not move with that rounding (the article's method).
+    #[inline(always)]
+    pub const fn as_acc(self) -> AccCoef<T> {
+        AccCoef(self)
+    }
+
+    /// Twice the coefficient, as the accumulator multiply takes it: in the 32-bit formats
+    /// the shift one lower (exact), then [`Coef::for_acc`]; otherwise [`Coef::double`].
+    #[inline]
+    pub(crate) fn double_for_acc(self) -> AccCoef<T> {
+        match T::FORMAT {
+            Format::Fixed { bits, .. } if bits > 16 => {
+                if self.shift == 0 {
+                    return AccCoef(Self::raw(i32::MAX, 0)); // too large: the largest
+                }
+                Self::raw(self.mant, self.shift - 1).for_acc()
+            }
+            _ => AccCoef(self.double()),
         }
     }
 
@@ -1079,6 +1194,65 @@ mod tests {
         let tiny = Coef::<I6F10>::from_ratio(1, u32::MAX).unwrap();
         check(tiny);
         check(tiny.times(tiny).times(tiny).times(tiny).times(tiny));
+    }
+
+    /// `for_acc`: in a 32-bit format the accumulator's shift `shift − 32` is a whole number
+    /// of bytes when positive, the mantissa keeps at least 24 significant bits and the value
+    /// is within 2^−24 relative of the coefficient's (rounded to nearest, ties up); in a
+    /// 16-bit format and for floats the coefficient itself. `double_for_acc` is twice it, in
+    /// the same form (in a 16-bit format and for floats `double`).
+    #[test]
+    fn accumulator_coefficients_shift_by_whole_bytes() {
+        use fixed::types::I8F24;
+        fn check<T: Scalar>(c: Coef<T>) {
+            let a = c.for_acc().0;
+            let d = c.double_for_acc().0;
+            let Format::Fixed { bits: 32, .. } = T::FORMAT else {
+                assert_eq!(a, c);
+                assert_eq!(d, c.double());
+                return;
+            };
+            // Twice the coefficient, in the accumulator form.
+            if c != Coef::ZERO && c.shift >= 1 {
+                assert_eq!(d, Coef::raw(c.mant, c.shift - 1).for_acc().0, "{c:?}");
+                assert!(
+                    (d.to_f64() / (2.0 * c.to_f64()) - 1.0).abs() <= pow2(-24),
+                    "{d:?}"
+                );
+            }
+            if c.shift <= 32 || c == Coef::ZERO {
+                assert_eq!(a, c);
+                return;
+            }
+            assert_eq!((a.shift - 32) % 8, 0, "{c:?} -> {a:?}");
+            assert!(
+                a.shift <= c.shift && c.shift - a.shift < 8,
+                "{c:?} -> {a:?}"
+            );
+            assert!(a.mant.unsigned_abs() >= 1 << 23, "{c:?} -> {a:?}");
+            let j = c.shift - a.shift;
+            let want = (c.mant as f64 / pow2(j as i32) + 0.5).floor(); // ties up
+            assert_eq!(a.mant as f64, want, "{c:?} -> {a:?}");
+            assert!(
+                (a.to_f64() / c.to_f64() - 1.0).abs() <= pow2(-24),
+                "{c:?} -> {a:?}"
+            );
+        }
+        let mut s = 7;
+        for _ in 0..20_000 {
+            // Values from 2^−40 to 2^4, on a log scale, of both signs.
+            let u = (lcg(&mut s) >> 11) as f64 / pow2(53);
+            let x = pow2(-40) * libm::exp2(44.0 * u);
+            for x in [x, -x] {
+                check(Coef::<I16F16>::from_f64(x).unwrap());
+                check(Coef::<I8F24>::from_f64(x).unwrap());
+                check(Coef::<I6F10>::from_f64(x).unwrap());
+                check(Coef::<f32>::from_f64(x).unwrap());
+                check(Coef::<f64>::from_f64(x).unwrap());
+            }
+        }
+        check(Coef::<I16F16>::from_ratio(1, 285).unwrap());
+        check(Coef::<I16F16>::ONE);
     }
 
     /// A 16-bit format's `from_value` and `double`, in 32-bit arithmetic, give the bits of

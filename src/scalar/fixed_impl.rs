@@ -1,7 +1,7 @@
 //! [`Scalar`] for the signed Q formats of the `fixed` crate: `FixedI32<F>` (16 ≤ F ≤ 29)
 //! and `FixedI16<F>` (8 ≤ F ≤ 13), on the kernels of [`crate::qmath`].
 
-use super::{map3, sealed, Coef, Format, Scalar};
+use super::{map3, sealed, AccCoef, Coef, Format, Scalar};
 use crate::qmath::mul::SatArith;
 use crate::qmath::shift::Count;
 use fixed::types::extra::{IsLessOrEqual, LeEqU16, LeEqU32, True, Unsigned, U13, U16, U29, U8};
@@ -14,11 +14,11 @@ use fixed::{FixedI16, FixedI32};
 /// `$sat` the saturation to `$bits`, `$shr` the run-time right shift of `$wide` (and
 /// `$shr_acc` the one the accumulator multiply inlines), `$clz` leading zeros, then the
 /// trig and root kernels (`$rsqrt_unit`: the reciprocal root `normalize3` and `normalize2`
-/// use, for a sum of squares near one).
+/// use, for a sum of squares near one), and `$acc_form` the [`Scalar::AccForm`].
 macro_rules! fixed_scalar {
     ($fix:ident, $leq:ident, $lo:ty, $hi:ty, $bits:ty, $wide:ty, $mul:path, $sat:path,
      $shr:path, $shr_acc:path, $clz:path, $atan2:path, $sincos:path, $sqrt:path, $rsqrt:path,
-     $rsqrt_unit:path) => {
+     $rsqrt_unit:path, $acc_form:ty) => {
         impl<F: $leq> sealed::Sealed for $fix<F> {}
         impl<F> Scalar for $fix<F>
         where
@@ -32,6 +32,7 @@ macro_rules! fixed_scalar {
                 frac: F::U32,
             };
             type Acc = $wide;
+            type AccForm = $acc_form;
             const ACC_ZERO: Self::Acc = 0;
             const ACC_ONE: Self::Acc = (1 as $wide) << (F::U32 + <$bits>::BITS);
 
@@ -231,7 +232,7 @@ macro_rules! fixed_scalar {
             }
             #[cfg_attr(target_arch = "avr", inline(always))]
             #[cfg_attr(not(target_arch = "avr"), inline)]
-            fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
+            fn acc_mul_coef(a: Self::Acc, x: Self, c: AccCoef<Self>) -> Self::Acc {
                 // x·mant is in units of 2^−shift raw bits, the accumulator in 2^−BITS raw
                 // bits: shift right by shift − BITS (floor), or left with saturation. The
                 // shift (at most 126) as a `Count` (a byte on AVR).
@@ -274,7 +275,7 @@ macro_rules! fixed_scalar {
                         p << k
                     }
                 }
-                raw(a, x.to_bits(), c.mant as $bits, c.shift as Count)
+                raw(a, x.to_bits(), c.0.mant as $bits, c.0.shift as Count)
             }
             #[inline(always)]
             fn to_acc(self) -> Self::Acc {
@@ -500,7 +501,8 @@ fixed_scalar!(
     crate::qmath::sin_cos_i32,
     crate::qmath::sqrt_i32,
     crate::qmath::rsqrt_i32,
-    crate::qmath::rsqrt_i32_near_one
+    crate::qmath::rsqrt_i32_near_one,
+    AccCoef<Self>
 );
 fixed_scalar!(
     FixedI16,
@@ -518,5 +520,6 @@ fixed_scalar!(
     crate::qmath::sin_cos_i16,
     crate::qmath::sqrt_i16,
     crate::qmath::rsqrt_i16,
-    crate::qmath::rsqrt_i16_near_one
+    crate::qmath::rsqrt_i16_near_one,
+    ()
 );

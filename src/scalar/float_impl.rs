@@ -1,6 +1,6 @@
 //! [`Scalar`] for `f32` and `f64`, through `libm`.
 
-use super::{sealed, Coef, Format, Scalar};
+use super::{sealed, AccCoef, Coef, Format, Scalar};
 
 macro_rules! float_scalar {
     ($t:ident, $bits:ty, $format:expr, $atan2:path, $sincos:path, $sqrt:path, $coef:ident) => {
@@ -10,6 +10,7 @@ macro_rules! float_scalar {
             const ONE: Self = 1.0;
             const FORMAT: Format = $format;
             type Acc = $t;
+            type AccForm = ();
             const ACC_ZERO: Self::Acc = 0.0;
             const ACC_ONE: Self::Acc = 1.0;
 
@@ -100,8 +101,8 @@ macro_rules! float_scalar {
                 self * c.$coef()
             }
             #[inline(always)]
-            fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc {
-                a + x * c.$coef()
+            fn acc_mul_coef(a: Self::Acc, x: Self, c: AccCoef<Self>) -> Self::Acc {
+                a + x * c.0.$coef()
             }
             #[inline(always)]
             fn to_acc(self) -> Self::Acc {

@@ -30,7 +30,7 @@ mod float_impl;
 
 pub(crate) use consts::pow2;
 pub(crate) use consts::ShortCount;
-pub use consts::{Coef, CountCoef, Value};
+pub use consts::{AccCoef, AccForm, Coef, CountCoef, Value};
 
 /// `[f(v[0]), f(v[1]), f(v[2])]`: what `array::map` does, written out so that it is inlined
 /// at every opt-level (at "z" on AVR, `map` stays a call through its drain iterator and
@@ -78,6 +78,10 @@ pub trait Scalar:
     /// 16-bit formats, 32 more for 32-bit formats; the type itself for floats),
     /// for state that moves by less than an LSB per step.
     type Acc: Copy + core::fmt::Debug + PartialEq + PartialOrd + Send + Sync;
+    /// A step coefficient's second form for the accumulator multiply, where the format
+    /// needs one ([`AccForm`]): [`AccCoef`] for the 32-bit formats, `()` otherwise.
+    #[doc(hidden)]
+    type AccForm: AccForm<Self>;
     /// 0 as an accumulator.
     const ACC_ZERO: Self::Acc;
     /// 1 as an accumulator.
@@ -137,7 +141,7 @@ pub trait Scalar:
     /// `self · c`, rounded to nearest and saturating.
     fn mul_coef(self, c: Coef<Self>) -> Self;
     /// `a + x · c` in the accumulator's precision, saturating.
-    fn acc_mul_coef(a: Self::Acc, x: Self, c: Coef<Self>) -> Self::Acc;
+    fn acc_mul_coef(a: Self::Acc, x: Self, c: AccCoef<Self>) -> Self::Acc;
     /// The exact accumulator of a value.
     fn to_acc(self) -> Self::Acc;
     /// The accumulator rounded to nearest, saturating.

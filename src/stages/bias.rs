@@ -4,7 +4,7 @@
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{sub3, StepCoefs};
-use crate::scalar::{map3, Coef, Scalar, Value};
+use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// The settings of [`BiasEstimator`], in physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,8 +126,8 @@ pub struct BiasEstimator<T: Scalar> {
     /// Update rates per second (`1/τ`), and the step fractions `min(T/τ, 1)`.
     startup_rate: Coef<T>,
     online_rate: Option<Coef<T>>,
-    startup_k: Coef<T>,
-    online_k: Coef<T>,
+    startup_k: AccCoef<T>,
+    online_k: AccCoef<T>,
     tilt: TiltAtRest<T>,
     /// The rest detector has held for `still_time_s`.
     at_rest: bool,
@@ -192,8 +192,8 @@ impl<T: Scalar> BiasEstimator<T> {
                 still_needed_q16: q16(s.still_time_s),
                 startup_rate,
                 online_rate,
-                startup_k: Coef::ZERO,
-                online_k: Coef::ZERO,
+                startup_k: AccCoef::ZERO,
+                online_k: AccCoef::ZERO,
                 tilt,
                 at_rest: false,
                 bias: [T::ACC_ZERO; 3],
@@ -218,10 +218,10 @@ impl<T: Scalar> BiasEstimator<T> {
 
 impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.startup_k = self.startup_rate.step_fraction(k.dt);
+        self.startup_k = self.startup_rate.step_fraction(k.dt).for_acc();
         self.online_k = match self.online_rate {
-            Some(r) => r.step_fraction(k.dt),
-            None => Coef::ZERO,
+            Some(r) => r.step_fraction(k.dt).for_acc(),
+            None => AccCoef::ZERO,
         };
         self.tilt.retime(k);
     }

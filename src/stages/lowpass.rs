@@ -5,7 +5,7 @@ use super::AccelFilter;
 use crate::error::ConfigError;
 use crate::estimator::{turn, within, StepCoefs, Turn};
 use crate::qmath::copy3_avr;
-use crate::scalar::{map3, Coef, Scalar, Value};
+use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// Low-passes the accelerometer with a time constant, in a frame turned with the gyro, and
 /// votes for the filtered direction.
@@ -13,7 +13,7 @@ use crate::scalar::{map3, Coef, Scalar, Value};
 pub struct AccelLowPass<T: Scalar> {
     /// `1/τ`, per second, and the step fraction `min(T/τ, 1)`.
     rate: Coef<T>,
-    k: Coef<T>,
+    k: AccCoef<T>,
     state: [T::Acc; 3],
 }
 
@@ -23,7 +23,7 @@ impl<T: Scalar> AccelLowPass<T> {
         match rate_of(tau_s) {
             Ok(rate) => Ok(AccelLowPass {
                 rate,
-                k: Coef::ZERO,
+                k: AccCoef::ZERO,
                 state: [T::ACC_ZERO, T::ACC_ZERO, T::ACC_ONE],
             }),
             Err(e) => Err(e),
@@ -74,7 +74,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         true
     }
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.k = self.rate.step_fraction(k.dt);
+        self.k = self.rate.step_fraction(k.dt).for_acc();
     }
     fn reset(&mut self, accel: [T; 3]) {
         self.state = map3(accel, T::to_acc);
@@ -94,7 +94,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass<T> {
         // more with the two calls).
         let mut lpf = copy3_avr(&self.state);
         if let Some(w) = w {
-            lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
+            lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.acc_dt());
         }
         let limit = const { Value::saturating_int(LIMIT_G) };
         let now = restart_if_lost(&mut lpf, rest, accel, unit, limit);

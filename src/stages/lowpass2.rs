@@ -7,7 +7,7 @@ use super::AccelFilter;
 use crate::error::ConfigError;
 use crate::estimator::{turn, StepCoefs, Turn};
 use crate::qmath::copy3_avr;
-use crate::scalar::{map3, Coef, Scalar, Value};
+use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// The largest component the filtered vector keeps, g. Its length follows `|Racc|` (about
 /// 1 g); beyond 2 g it has lost its meaning (a mode that did not follow the vote let the
@@ -37,7 +37,7 @@ const LIMIT_G: i32 = 2;
 pub struct AccelLowPass2<T: Scalar> {
     /// `1/τ_l`, per second, and the step fraction `min(T/τ_l, 1)`.
     rate: Coef<T>,
-    k: Coef<T>,
+    k: AccCoef<T>,
     /// `L`, g, sensor frame.
     state: [T::Acc; 3],
     /// The last usable sample, g, and `|L|` of its step, for the correction of the next step.
@@ -50,7 +50,7 @@ impl<T: Scalar> AccelLowPass2<T> {
         match rate_of(tau_s) {
             Ok(rate) => Ok(AccelLowPass2 {
                 rate,
-                k: Coef::ZERO,
+                k: AccCoef::ZERO,
                 state: [T::ACC_ZERO, T::ACC_ZERO, T::ACC_ONE],
                 pending: None,
             }),
@@ -64,7 +64,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass2<T> {
         true
     }
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.k = self.rate.step_fraction(k.dt);
+        self.k = self.rate.step_fraction(k.dt).for_acc();
     }
     fn reset(&mut self, accel: [T; 3]) {
         self.state = map3(accel, T::to_acc);
@@ -93,7 +93,7 @@ impl<T: Scalar> AccelFilter<T> for AccelLowPass2<T> {
             ];
         }
         if let Some(w) = w {
-            lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.dt);
+            lpf = turn(lpf, map3(lpf, T::from_acc), w, k.two_dt, k.acc_dt());
         }
         let limit = const { Value::saturating_int(LIMIT_G) };
         let now = restart_if_lost(&mut lpf, rest, accel, unit, limit);
@@ -126,12 +126,7 @@ mod tests {
         let q = |v: [f64; 3]| v.map(T::saturating_from_num);
         let mut lpf = AccelLowPass2::<T>::new(0.26).unwrap();
         let dt = crate::TimeStep::<T>::from_hz(285).unwrap().coef();
-        let k = StepCoefs {
-            dt,
-            two_dt: dt.double(),
-            dt_q16: dt.to_q16(),
-            w_acc: Coef::ZERO,
-        };
+        let k = StepCoefs::new(dt, Coef::ZERO);
         lpf.retime(&k);
         lpf.reset(q([-9.0, -9.0, 9.0])); // saturated: (−4, −4, 4) g
         let rest = q([0.338, 0.815, -0.47]);

@@ -7,7 +7,7 @@ use super::bias::{q16, TiltAtRest, TILT_TAU_AT_REST_S};
 use super::GyroStage;
 use crate::error::ConfigError;
 use crate::estimator::{cross, sub3, within, StepCoefs};
-use crate::scalar::{map3, Coef, Scalar, Value};
+use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// The settings of [`BiasTracker`], in physical units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,10 +95,10 @@ pub struct BiasTracker<T: Scalar> {
     rest_rate_coef: Coef<T>,
     motion_rate: Option<Coef<T>>,
     rested_rate: Option<Coef<T>>,
-    filter_k: Coef<T>,
-    rest_k: Coef<T>,
-    motion_k: Coef<T>,
-    rested_k: Coef<T>,
+    filter_k: AccCoef<T>,
+    rest_k: AccCoef<T>,
+    motion_k: AccCoef<T>,
+    rested_k: AccCoef<T>,
     tilt: TiltAtRest<T>,
     /// The low-passed gyro, rad/s, with guard bits.
     lpf: [T::Acc; 3],
@@ -210,10 +210,10 @@ impl<T: Scalar> BiasTracker<T> {
                 rest_rate_coef,
                 motion_rate,
                 rested_rate,
-                filter_k: Coef::ZERO,
-                rest_k: Coef::ZERO,
-                motion_k: Coef::ZERO,
-                rested_k: Coef::ZERO,
+                filter_k: AccCoef::ZERO,
+                rest_k: AccCoef::ZERO,
+                motion_k: AccCoef::ZERO,
+                rested_k: AccCoef::ZERO,
                 tilt,
                 lpf: [T::ACC_ZERO; 3],
                 acc_lpf: [T::ACC_ZERO; 3],
@@ -254,15 +254,15 @@ impl<T: Scalar> BiasTracker<T> {
 
 impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
     fn retime(&mut self, k: &StepCoefs<T>) {
-        self.filter_k = self.filter_rate.step_fraction(k.dt);
-        self.rest_k = self.rest_rate_coef.step_fraction(k.dt);
+        self.filter_k = self.filter_rate.step_fraction(k.dt).for_acc();
+        self.rest_k = self.rest_rate_coef.step_fraction(k.dt).for_acc();
         self.motion_k = match self.motion_rate {
-            Some(r) => r.step_fraction(k.w_acc),
-            None => Coef::ZERO,
+            Some(r) => r.step_fraction(k.w_acc).for_acc(),
+            None => AccCoef::ZERO,
         };
         self.rested_k = match self.rested_rate {
-            Some(r) => r.step_fraction(k.w_acc),
-            None => Coef::ZERO,
+            Some(r) => r.step_fraction(k.w_acc).for_acc(),
+            None => AccCoef::ZERO,
         };
         self.tilt.retime(k);
     }

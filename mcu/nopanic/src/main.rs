@@ -140,8 +140,8 @@ fn entry_points<T: Scalar>(s: &mut Src) {
     if let (Some(c), Some(r)) = (c, r) {
         out((c.times(r), c.min_one(), c.double(), c.to_q16(), c.to_f64()));
         out((c.mul_count(s.u32()), c.is_positive(), a.mul_coef(c)));
-        out(T::acc_mul_coef(a.to_acc(), b, c));
-        out(T::from_acc(T::acc_mul_coef(T::to_acc(a), b, r)));
+        out(T::acc_mul_coef(a.to_acc(), b, c.for_acc()));
+        out(T::from_acc(T::acc_mul_coef(T::to_acc(a), b, r.for_acc())));
     }
     out(Coef::<T>::from_value(a));
     if let Some(k) = CountCoef::<T>::from_f64(s.f64(), s.f64()) {
