@@ -14,10 +14,10 @@
 
 use crate::article::{Article, AxisMap, Form};
 use crate::error::ConfigError;
-use crate::estimator::{Estimator, Mode, StepCoefs, Turn, Weight};
+use crate::estimator::{AccWeight, Estimator, Mode, StepCoefs, Turn, Weight};
 use crate::presets::Preset;
 use crate::rotation::Rotation;
-use crate::scalar::{Coef, Scalar};
+use crate::scalar::Scalar;
 use crate::stages::{
     AccelFilter, AccelGate, AccelLowPass, AccelLowPass2, AccelRejection, BiasEstimator,
     BiasTracker, BiasTracking, GyroBias, GyroStage, RangeCheck, Rejection, SensorRange, Trapezoid,
@@ -329,7 +329,7 @@ impl<T: Scalar> GyroStage<T> for AnyBias<T> {
             AnyBias::Tracking(b) => b.calibrated(),
         }
     }
-    fn rest_weight(&self) -> Option<Coef<T>> {
+    fn rest_weight(&self) -> Option<AccWeight<T>> {
         match self {
             AnyBias::Rest(b) => b.rest_weight(),
             AnyBias::Tracking(b) => b.rest_weight(),

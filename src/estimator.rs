@@ -98,17 +98,20 @@ pub struct StepCoefs<T: Scalar> {
 }
 
 impl<T: Scalar> StepCoefs<T> {
+    /// No step yet (`dt_q16` 0: the first step forms the coefficients).
+    pub(crate) const ZERO: Self = StepCoefs {
+        dt: Coef::ZERO,
+        two_dt: AccCoef::ZERO,
+        dt_q16: 0,
+        w_acc: Coef::ZERO,
+        w_form: <T::AccForm as AccForm<T>>::ZERO,
+    };
+
     /// The coefficients of a step `dt` with the accelerometer weight `w_acc` (the unit
-    /// tests'; the estimator follows its steps by [`StepCoefs::after`]).
+    /// tests').
     #[cfg(test)]
     pub(crate) fn new(dt: Coef<T>, w_acc: Coef<T>) -> Self {
-        StepCoefs {
-            dt,
-            two_dt: dt.double_for_acc(),
-            dt_q16: dt.to_q16().max(1),
-            w_acc,
-            w_form: AccForm::of(w_acc),
-        }
+        Self::after(&Self::ZERO, dt, w_acc)
     }
 
     /// The coefficients of a step `dt` with the accelerometer weight `w_acc`, reusing the
@@ -120,7 +123,7 @@ impl<T: Scalar> StepCoefs<T> {
             two_dt: dt.double_for_acc(),
             dt_q16: dt.to_q16().max(1),
             w_acc,
-            w_form: if w_acc == prev.w_acc && prev.dt_q16 != 0 {
+            w_form: if w_acc == prev.w_acc {
                 prev.w_form
             } else {
                 AccForm::of(w_acc)
@@ -128,12 +131,12 @@ impl<T: Scalar> StepCoefs<T> {
         }
     }
 
-    /// The same step with the accelerometer weight `w_acc`.
+    /// The same step with the accelerometer weight `w` (formed when the step changed).
     #[inline]
-    pub(crate) fn with_weight(&self, w_acc: Coef<T>) -> Self {
+    pub(crate) fn with_weight(&self, w: AccWeight<T>) -> Self {
         StepCoefs {
-            w_acc,
-            w_form: AccForm::of(w_acc),
+            w_acc: w.coef,
+            w_form: w.form,
             ..*self
         }
     }
@@ -153,6 +156,33 @@ impl<T: Scalar> StepCoefs<T> {
     #[inline(always)]
     pub fn acc_w(&self) -> AccCoef<T> {
         self.w_form.get(self.w_acc)
+    }
+}
+
+/// An accelerometer weight and its form for the accumulator multiply
+/// ([`StepCoefs::acc_w`]): what a stage's tilt correction at rest forms when the step
+/// changes ([`GyroStage::rest_weight`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AccWeight<T: Scalar> {
+    /// The weight.
+    pub coef: Coef<T>,
+    form: T::AccForm,
+}
+
+impl<T: Scalar> AccWeight<T> {
+    /// Zero.
+    pub(crate) const ZERO: Self = AccWeight {
+        coef: Coef::ZERO,
+        form: <T::AccForm as AccForm<T>>::ZERO,
+    };
+
+    /// The weight `c` with its form.
+    #[inline]
+    pub fn of(c: Coef<T>) -> Self {
+        AccWeight {
+            coef: c,
+            form: AccForm::of(c),
+        }
     }
 }
 
@@ -383,13 +413,7 @@ impl<T: Scalar, M: Mode<T>> Estimator<T, M> {
             gate: (),
             lowpass: (),
             weight,
-            k: StepCoefs {
-                dt: Coef::ZERO,
-                two_dt: AccCoef::ZERO,
-                dt_q16: 0,
-                w_acc: Coef::ZERO,
-                w_form: <T::AccForm as AccForm<T>>::ZERO,
-            },
+            k: StepCoefs::ZERO,
             rest: [T::ZERO, T::ZERO, T::ONE],
             initialized: false,
             disagree_q16: 0,
@@ -621,8 +645,8 @@ where
         }
         let at_rest_k;
         let k = match rest_w {
-            Some(w_acc) => {
-                at_rest_k = self.k.with_weight(w_acc);
+            Some(w) => {
+                at_rest_k = self.k.with_weight(w);
                 &at_rest_k
             }
             None => &self.k,

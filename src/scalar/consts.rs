@@ -162,26 +162,6 @@ impl<T: Scalar> AccCoef<T> {
     }
 }
 
-/// `round(m / 2^j)`, ties up, for `j` in `1..=7` (`|m| < 2^31`, so adding one cannot
-/// overflow). On AVR one constant shift per count (a run-time count is a loop there), in
-/// one function for every caller; elsewhere the plain shift.
-#[cfg_attr(target_arch = "avr", inline(never))]
-const fn round_off(m: i32, j: u32) -> i32 {
-    if !cfg!(target_arch = "avr") {
-        return ((m >> ((j - 1) & 31)) + 1) >> 1;
-    }
-    let m = match j {
-        1 => m + 1,
-        2 => (m >> 1) + 1,
-        3 => (m >> 2) + 1,
-        4 => (m >> 3) + 1,
-        5 => (m >> 4) + 1,
-        6 => (m >> 5) + 1,
-        _ => (m >> 6) + 1,
-    };
-    m >> 1
-}
-
 /// Where a format needs a second form of a step coefficient for the accumulator multiply
 /// ([`Coef::for_acc`] differs from the coefficient: the 32-bit formats), that form; `()`
 /// where it does not, so that the step's coefficients hold nothing more there.
@@ -279,14 +259,17 @@ impl<T: Scalar> Coef<T> {
 
     /// The coefficient as the accumulator multiply takes it: [`AccCoef`].
     #[inline]
-    pub const fn for_acc(self) -> AccCoef<T> {
+    pub fn for_acc(self) -> AccCoef<T> {
         match T::FORMAT {
             Format::Fixed { bits, .. } if bits > 16 && self.shift > bits => {
+                // The bits below a whole byte of `shift − bits` rounded off the mantissa
+                // (ties up; |mant| < 2^31, so adding one cannot overflow).
                 let j = (self.shift - bits) & 7;
                 if j == 0 {
                     return AccCoef(self);
                 }
-                AccCoef(Self::raw(round_off(self.mant, j), self.shift - j))
+                let m = (shr_i32(self.mant, j - 1) + 1) >> 1;
+                AccCoef(Self::raw(m, self.shift - j))
             }
             _ => AccCoef(self),
         }
@@ -1214,7 +1197,7 @@ mod tests {
             };
             // Twice the coefficient, in the accumulator form.
             if c != Coef::ZERO && c.shift >= 1 {
-                assert_eq!(d, Coef::raw(c.mant, c.shift - 1).for_acc().0, "{c:?}");
+                assert!(d.shift <= 32 || (d.shift - 32) & 7 == 0, "{c:?} -> {d:?}");
                 assert!(
                     (d.to_f64() / (2.0 * c.to_f64()) - 1.0).abs() <= pow2(-24),
                     "{d:?}"

@@ -3,7 +3,7 @@
 
 use super::GyroStage;
 use crate::error::ConfigError;
-use crate::estimator::{sub3, StepCoefs};
+use crate::estimator::{sub3, AccWeight, StepCoefs};
 use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// The settings of [`BiasEstimator`], in physical units.
@@ -57,10 +57,10 @@ pub(crate) const TILT_TAU_AT_REST_S: f64 = 0.05;
 /// The tilt correction at rest of a bias stage: `1/τ_rest` per second, and the
 /// accelerometer weight of the current time step (`min(T/τ_rest, 1)`, or the estimator's own
 /// when larger), formed when the step changes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TiltAtRest<T: Scalar> {
     rate: Option<Coef<T>>,
-    weight: Coef<T>,
+    weight: AccWeight<T>,
 }
 
 impl<T: Scalar> TiltAtRest<T> {
@@ -77,7 +77,7 @@ impl<T: Scalar> TiltAtRest<T> {
         };
         Ok(TiltAtRest {
             rate,
-            weight: Coef::ZERO,
+            weight: AccWeight::ZERO,
         })
     }
 
@@ -85,14 +85,14 @@ impl<T: Scalar> TiltAtRest<T> {
     #[inline]
     pub(crate) fn retime(&mut self, k: &StepCoefs<T>) {
         if let Some(r) = self.rate {
-            self.weight = r.step_fraction(k.dt).max(k.w_acc);
+            self.weight = AccWeight::of(r.step_fraction(k.dt).max(k.w_acc));
         }
     }
 
     /// The weight of this step when the stage's rest detector holds (`at_rest`) and the
     /// correction is on: [`GyroStage::rest_weight`].
     #[inline]
-    pub(crate) fn weight(&self, at_rest: bool) -> Option<Coef<T>> {
+    pub(crate) fn weight(&self, at_rest: bool) -> Option<AccWeight<T>> {
         match self.rate {
             Some(_) if at_rest => Some(self.weight),
             _ => None,
@@ -290,7 +290,7 @@ impl<T: Scalar> GyroStage<T> for BiasEstimator<T> {
             || self.online_done_q16 >= self.online_needed_q16
     }
 
-    fn rest_weight(&self) -> Option<Coef<T>> {
+    fn rest_weight(&self) -> Option<AccWeight<T>> {
         self.tilt.weight(self.at_rest)
     }
 }

@@ -47,8 +47,8 @@ pub use rejection::{AccelRejection, Rejection};
 pub use tracking::{BiasTracker, BiasTracking};
 pub use trapezoid::Trapezoid;
 
-use crate::estimator::{StepCoefs, Turn};
-use crate::scalar::{Coef, Scalar};
+use crate::estimator::{AccWeight, StepCoefs, Turn};
+use crate::scalar::Scalar;
 
 /// A stage on the gyro reading before it is integrated: the bias estimate.
 pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
@@ -80,7 +80,7 @@ pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     /// the accelerometer measures gravity alone, so the estimator then trusts it more,
     /// bypasses the accelerometer low-pass and lets the gates pass the sample.
     #[inline(always)]
-    fn rest_weight(&self) -> Option<Coef<T>> {
+    fn rest_weight(&self) -> Option<AccWeight<T>> {
         None
     }
 }
@@ -287,7 +287,7 @@ impl<T: Scalar, S: GyroStage<T>> GyroStage<T> for Option<S> {
             None => false,
         }
     }
-    fn rest_weight(&self) -> Option<Coef<T>> {
+    fn rest_weight(&self) -> Option<AccWeight<T>> {
         match self {
             Some(s) => s.rest_weight(),
             None => None,

@@ -6,7 +6,7 @@
 use super::bias::{q16, TiltAtRest, TILT_TAU_AT_REST_S};
 use super::GyroStage;
 use crate::error::ConfigError;
-use crate::estimator::{cross, sub3, within, StepCoefs};
+use crate::estimator::{cross, sub3, within, AccWeight, StepCoefs};
 use crate::scalar::{map3, AccCoef, Coef, Scalar, Value};
 
 /// The settings of [`BiasTracker`], in physical units.
@@ -391,7 +391,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
             || self.motion_done_q16 >= self.motion_done_needed_q16
     }
 
-    fn rest_weight(&self) -> Option<Coef<T>> {
+    fn rest_weight(&self) -> Option<AccWeight<T>> {
         self.tilt.weight(self.tilt_at_rest)
     }
 
