@@ -335,6 +335,13 @@ impl<T: Scalar> GyroStage<T> for AnyBias<T> {
             AnyBias::Tracking(b) => b.rest_weight(),
         }
     }
+    fn start_up_weight(&self, k: &StepCoefs<T>) -> Option<AccWeight<T>> {
+        match self {
+            AnyBias::Rest(b) => b.start_up_weight(k),
+            AnyBias::Tracking(b) => b.start_up_weight(k),
+        }
+    }
+    const STARTS_UP: bool = true;
 }
 
 /// A mode chosen at run time.

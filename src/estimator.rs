@@ -157,6 +157,15 @@ impl<T: Scalar> StepCoefs<T> {
     pub fn acc_w(&self) -> AccCoef<T> {
         self.w_form.get(self.w_acc)
     }
+
+    /// The accelerometer's weight with its form.
+    #[inline(always)]
+    pub(crate) fn weight(&self) -> AccWeight<T> {
+        AccWeight {
+            coef: self.w_acc,
+            form: self.w_form,
+        }
+    }
 }
 
 /// An accelerometer weight and its form for the accumulator multiply
@@ -174,6 +183,12 @@ impl<T: Scalar> AccWeight<T> {
     pub(crate) const ZERO: Self = AccWeight {
         coef: Coef::ZERO,
         form: <T::AccForm as AccForm<T>>::ZERO,
+    };
+
+    /// One (a step that takes the sample).
+    pub(crate) const ONE: Self = AccWeight {
+        coef: Coef::ONE,
+        form: <T::AccForm as AccForm<T>>::ONE,
     };
 
     /// The weight `c` with its form.
@@ -611,7 +626,19 @@ where
             Some(w) if self.mode.turns() || self.lowpass.turns() => Some(Turn::new(w, self.k.dt)),
             _ => None,
         };
-        let vote = match (rest_w, acc) {
+        // In the bias stage's start-up phase (not at rest), the mean of the samples since
+        // the start: the low-pass, whose state would start from the first sample, is
+        // bypassed as at rest.
+        let start_w = match rest_w {
+            None if B::STARTS_UP && gyro_ok => self.bias.start_up_weight(&self.k),
+            _ => None,
+        };
+        let sample_w = if B::STARTS_UP {
+            rest_w.or(start_w)
+        } else {
+            rest_w
+        };
+        let vote = match (sample_w, acc) {
             // At rest the sample is gravity: the low-pass restarts from it (the weighted
             // average at the rest weight still averages the noise).
             (Some(_), Some((unit, _))) if usable => {
@@ -643,11 +670,11 @@ where
                 self.disagree_q16 = 0;
             }
         }
-        let at_rest_k;
-        let k = match rest_w {
+        let sample_k;
+        let k = match sample_w {
             Some(w) => {
-                at_rest_k = self.k.with_weight(w);
-                &at_rest_k
+                sample_k = self.k.with_weight(w);
+                &sample_k
             }
             None => &self.k,
         };
@@ -656,6 +683,10 @@ where
                 .step(&mut self.rest, rates, turn.as_ref(), vote, k),
             FALLBACK,
         );
+        if B::STARTS_UP && start_w.is_some() {
+            // The low-pass goes on from the estimate, not from the last sample.
+            self.lowpass.reset(self.rest);
+        }
         if let Some(v) = vote {
             self.bias.feedback(self.rest, v, &self.k);
         }

@@ -186,7 +186,8 @@ const _: () = assert!(
 /// The recommended preset, for a device that may start in motion and for readings that may
 /// reach the sensors' full scales: [`tuned`]'s rotation update (`τ = 2 s`, the second-order
 /// low-pass with 1.5 s, each gyro sample over the period it ends) with the gyro bias tracked
-/// at rest (gyro and accelerometer steadiness) and in motion ([`BiasTracking::DEFAULT`]), and
+/// at rest (gyro and accelerometer steadiness) and in motion, after a 3 s start-up phase that
+/// takes the mean of the samples ([`BiasTracking::DEFAULT`]), and
 /// the range check for ±16 g and ±2000 deg/s ([`SensorRange::DEFAULT`]): `Output` flags
 /// over-range readings and whether the bias is calibrated. Results on the BROAD trials and the
 /// scenario suite: docs/BEYOND.md.

@@ -46,6 +46,14 @@ fn bad_settings_are_errors() {
             rest_accel_g: Some(0.0),
             ..d
         },
+        BiasTracking {
+            start_up_s: Some(0.0),
+            ..d
+        },
+        BiasTracking {
+            start_up_s: Some(f64::NAN),
+            ..d
+        },
     ] {
         assert_eq!(t(s), Some(ConfigError::BiasTracking), "{s:?}");
     }

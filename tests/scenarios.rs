@@ -20,11 +20,11 @@ use robust_common::{max_error_after, rmse_moving, run, shared_broad, Trace};
 /// `(scenario, measured RMSE f64, measured RMSE I16F16)`, degrees, recommended preset.
 const MEASURED: [(&str, f64, f64); 11] = [
     ("still_then_moving", 0.399, 0.399),
-    ("moving_start", 3.973, 3.973),
+    ("moving_start", 2.203, 2.203),
     ("acc_gain_offset", 3.830, 3.830),
     ("gyro_bias_drift", 1.659, 1.659),
     ("vibration_40hz", 0.401, 0.401),
-    ("fast_spin", 0.520, 0.519),
+    ("fast_spin", 0.517, 0.517),
     ("rate_50hz", 0.429, 0.429),
     ("rate_100hz", 0.409, 0.409),
     ("rate_285hz", 0.433, 0.433),
@@ -168,15 +168,16 @@ fn bias_flag_after_a_still_start() {
     }
 }
 
-/// Starting in motion, no rest: the flag stays down until the correction in motion has run for
-/// three of its time constants (30 s), then goes up.
+/// Starting in motion, no rest: the flag stays down until the correction in motion, which
+/// starts after the 3 s start-up phase, has run for three of its time constants (30 s), then
+/// goes up.
 #[test]
 fn bias_flag_when_starting_in_motion() {
     let t = trace("moving_start");
     let outs = run::<f64, _>(presets::recommended::<f64>().unwrap(), &t);
     let first = outs.iter().position(|(o, _)| o.bias_calibrated()).unwrap();
     let s = first as f64 / t.rate_hz;
-    assert!((29.9..31.0).contains(&s), "calibrated at {s} s");
+    assert!((32.9..34.0).contains(&s), "calibrated at {s} s");
 }
 
 /// An accelerometer reading 6 % high on every axis behind a magnitude test of 0.05 g: at rest
@@ -237,5 +238,42 @@ fn recommended_on_broad() {
         );
         assert!(e64 <= bound(m64), "{name} f64: {e64:.3}");
         assert!(e16 <= bound(m16), "{name} I16F16: {e16:.3}");
+    }
+}
+
+/// Starting in motion (`moving_start`: 0.3 g of acceleration in the first sample): the start-up
+/// phase takes the mean of the samples for 3 s and then hands a settled estimate to the
+/// low-pass and the correction in motion. Without it the first sample's error goes through
+/// the second-order low-pass and drives the bias correction the wrong way. Measured worst
+/// error from 4 s on, f64 and I16F16: 2.959 deg with the phase (bound with the module doc's
+/// margin), 8.926 without (RMSE over the recording 2.203 and 3.973 deg).
+#[test]
+fn start_up_phase_settles_a_moving_start() {
+    let t = trace("moving_start");
+    let without = Config {
+        gyro_bias: Some(
+            inclino::BiasTracking {
+                start_up_s: None,
+                ..inclino::BiasTracking::DEFAULT
+            }
+            .into(),
+        ),
+        ..Config::RECOMMENDED
+    };
+    let worst = |cfg: Config| {
+        [
+            max_error_after(&t, &run::<f64, _>(cfg.build::<f64>().unwrap(), &t), 4.0),
+            max_error_after(
+                &t,
+                &run::<I16F16, _>(cfg.build::<I16F16>().unwrap(), &t),
+                4.0,
+            ),
+        ]
+    };
+    let with = worst(Config::RECOMMENDED);
+    let off = worst(without);
+    for i in 0..2 {
+        assert!(with[i] <= bound(2.959), "{with:?}");
+        assert!(off[i] > 2.0 * with[i], "{off:?} without the phase");
     }
 }

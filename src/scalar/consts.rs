@@ -168,6 +168,8 @@ impl<T: Scalar> AccCoef<T> {
 pub trait AccForm<T: Scalar>: Copy + core::fmt::Debug + PartialEq + Send + Sync + 'static {
     /// The form of zero.
     const ZERO: Self;
+    /// The form of one.
+    const ONE: Self;
     /// The form of `c`.
     fn of(c: Coef<T>) -> Self;
     /// The accumulator coefficient of `c`, whose form this is.
@@ -176,6 +178,7 @@ pub trait AccForm<T: Scalar>: Copy + core::fmt::Debug + PartialEq + Send + Sync 
 
 impl<T: Scalar> AccForm<T> for () {
     const ZERO: Self = ();
+    const ONE: Self = ();
     #[inline(always)]
     fn of(_: Coef<T>) -> Self {}
     #[inline(always)]
@@ -186,6 +189,8 @@ impl<T: Scalar> AccForm<T> for () {
 
 impl<T: Scalar> AccForm<T> for AccCoef<T> {
     const ZERO: Self = AccCoef::ZERO;
+    // `Coef::for_acc` keeps one as it is (its shift is below the format's width).
+    const ONE: Self = AccCoef(Coef::ONE);
     #[inline(always)]
     fn of(c: Coef<T>) -> Self {
         c.for_acc()
@@ -668,6 +673,23 @@ impl<T: Scalar> Coef<T> {
                     Self::normalized_i32(self.mant * 2, 0) // saturated: 2·mant ≥ 2^15
                 } else {
                     Self::normalized(self.mant as i64 * 2, 0, bits)
+                }
+            }
+        }
+    }
+
+    /// Half the coefficient (exact in fixed point: the shift one higher; zero below the
+    /// smallest shift).
+    #[inline]
+    pub fn half(self) -> Self {
+        match T::FORMAT {
+            Format::F32 => Self::bits32((0.5 * self.f32()).to_bits()),
+            Format::F64 => Self::bits64((0.5 * self.f64()).to_bits()),
+            Format::Fixed { .. } => {
+                if self.shift < 126 {
+                    Self::raw(self.mant, self.shift + 1)
+                } else {
+                    Self::ZERO
                 }
             }
         }

@@ -83,6 +83,19 @@ pub trait GyroStage<T: Scalar>: Copy + core::fmt::Debug + Send + Sync {
     fn rest_weight(&self) -> Option<AccWeight<T>> {
         None
     }
+    /// After [`GyroStage::correct`], when not at rest: during the stage's start-up phase the
+    /// accelerometer weight of this step (the mean of the samples since the start, or the
+    /// estimator's own weight `k.w_acc` when larger); `None` after it, and always without a
+    /// stage. The estimator then bypasses the accelerometer low-pass, which restarts from
+    /// the estimate when the phase ends, and the gates still screen the sample.
+    #[inline(always)]
+    fn start_up_weight(&self, k: &StepCoefs<T>) -> Option<AccWeight<T>> {
+        let _ = k;
+        None
+    }
+    /// Whether the stage may have a start-up phase ([`GyroStage::start_up_weight`]): a
+    /// compile-time switch, so that an estimator without one links none of its code.
+    const STARTS_UP: bool = false;
 }
 
 /// How the rates of a step are formed from the readings.
@@ -293,6 +306,13 @@ impl<T: Scalar, S: GyroStage<T>> GyroStage<T> for Option<S> {
             None => None,
         }
     }
+    fn start_up_weight(&self, k: &StepCoefs<T>) -> Option<AccWeight<T>> {
+        match self {
+            Some(s) => s.start_up_weight(k),
+            None => None,
+        }
+    }
+    const STARTS_UP: bool = S::STARTS_UP;
 }
 
 impl<T: Scalar, S: Integration<T>> Integration<T> for Option<S> {

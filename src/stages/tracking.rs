@@ -48,13 +48,24 @@ pub struct BiasTracking {
     /// it: a rest taken for one too early costs the tilt little, as the accelerometer is then
     /// only followed faster while the condition holds, but the bias would keep the error).
     pub tilt_tau_at_rest_s: Option<f64>,
+    /// Length of the start-up phase, s (> 0; `None`: none). For this long after the start
+    /// (or a reset), unless at rest, the estimate is the running mean of the gyro-turned
+    /// samples (the accelerometer weight `1/n` at the `n`-th step, in octaves: `2^−j` from
+    /// step `2^j` on, or the estimator's weight when larger), the accelerometer low-pass is
+    /// bypassed and the correction in motion waits. A device that starts in motion has an
+    /// uncalibrated bias and a first sample that is not gravity: the mean settles its tilt in
+    /// about the time of the motion, where the weighted average alone would take its time
+    /// constant, and the low-pass, whose second-order response to that first error would
+    /// overshoot, and the correction in motion, which that error would drive the wrong way,
+    /// start from a settled estimate.
+    pub start_up_s: Option<f64>,
 }
 
 impl BiasTracking {
     /// Rest: the gyro low-passed with 0.1 s within 0.04 rad/s (2.3 deg/s) of the bias and
     /// the accelerometer within 0.05 g of its low-pass, held 1 s; the bias follows at rest
     /// with τ = 1 s; in motion with 10 s until a rest calibration, 300 s after one; at most
-    /// 0.2 rad/s (11 deg/s); the tilt at rest with τ = 0.05 s.
+    /// 0.2 rad/s (11 deg/s); the tilt at rest with τ = 0.05 s; a start-up phase of 3 s.
     pub const DEFAULT: BiasTracking = BiasTracking {
         rest_rate_rad_s: 0.04,
         rest_filter_s: 0.1,
@@ -65,6 +76,7 @@ impl BiasTracking {
         motion_tau_after_rest_s: Some(300.0),
         max_bias_rad_s: 0.2,
         tilt_tau_at_rest_s: Some(TILT_TAU_AT_REST_S),
+        start_up_s: Some(3.0),
     };
 }
 
@@ -112,6 +124,14 @@ pub struct BiasTracker<T: Scalar> {
     /// The rest condition has held for half the rest time (the tilt correction at rest).
     tilt_at_rest: bool,
     started: bool,
+    /// The start-up phase's length (0: none) and clock, and steps since the start.
+    start_up_needed_q16: u32,
+    start_up_q16: u32,
+    start_up_steps: u32,
+    /// The last step was taken in the start-up phase.
+    start_up: bool,
+    /// The start-up weight of this octave of steps.
+    start_up_w: AccWeight<T>,
 }
 
 /// A reading that differs from its low-pass by more than this many times the rest threshold
@@ -156,6 +176,10 @@ impl<T: Scalar> BiasTracker<T> {
             && positive(s.max_bias_rad_s)
             && match s.rest_accel_g {
                 Some(g) => positive(g),
+                None => true,
+            }
+            && match s.start_up_s {
+                Some(t) => positive(t),
                 None => true,
             })
         {
@@ -224,9 +248,23 @@ impl<T: Scalar> BiasTracker<T> {
                 at_rest: false,
                 tilt_at_rest: false,
                 started: false,
+                start_up_needed_q16: match s.start_up_s {
+                    Some(t) => q16(t),
+                    None => 0,
+                },
+                start_up_q16: 0,
+                start_up_steps: 0,
+                start_up: false,
+                start_up_w: AccWeight::ONE,
             }),
             _ => Err(ConfigError::NotRepresentable),
         }
+    }
+
+    /// Whether the last step was taken in the start-up phase
+    /// ([`BiasTracking::start_up_s`]).
+    pub fn in_start_up(&self) -> bool {
+        self.start_up
     }
 
     /// Whether the last step was taken at rest (the bias followed the gyro).
@@ -340,6 +378,16 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         let near_bias = d0.abs_s() < lim && d1.abs_s() < lim && d2.abs_s() < lim;
         let near_zero = s0.abs_s() < lim && s1.abs_s() < lim && s2.abs_s() < lim;
         let still = steady && (near_bias || near_zero);
+        self.start_up = self.start_up_q16 < self.start_up_needed_q16;
+        if self.start_up {
+            self.start_up_q16 = self.start_up_q16.saturating_add(k.dt_q16);
+            self.start_up_steps = self.start_up_steps.saturating_add(1);
+            // 1/2 from the second step, 1/4 from the fourth, ...: halved at each power of two.
+            let n = self.start_up_steps;
+            if n >= 2 && n & (n - 1) == 0 {
+                self.start_up_w = AccWeight::of(self.start_up_w.coef.half());
+            }
+        }
         self.still_q16 = if still {
             self.still_q16.saturating_add(k.dt_q16)
         } else {
@@ -371,7 +419,7 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         } else {
             (self.motion_rate.is_some(), self.motion_k)
         };
-        if self.at_rest || !on {
+        if self.at_rest || !on || self.in_start_up() {
             return;
         }
         // Rest × vote: the rotation (rad, sensor frame) the bias error has added to Rest.
@@ -395,6 +443,18 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.tilt.weight(self.tilt_at_rest)
     }
 
+    const STARTS_UP: bool = true;
+
+    fn start_up_weight(&self, k: &StepCoefs<T>) -> Option<AccWeight<T>> {
+        if !self.in_start_up() {
+            None
+        } else if self.start_up_w.coef.max(k.w_acc) == k.w_acc {
+            Some(k.weight())
+        } else {
+            Some(self.start_up_w)
+        }
+    }
+
     fn bias(&self) -> [T; 3] {
         map3(self.bias, T::from_acc)
     }
@@ -414,5 +474,65 @@ impl<T: Scalar> GyroStage<T> for BiasTracker<T> {
         self.at_rest = false;
         self.tilt_at_rest = false;
         self.started = false;
+        self.start_up_q16 = 0;
+        self.start_up_steps = 0;
+        self.start_up = false;
+        self.start_up_w = AccWeight::ONE;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::I16F16;
+
+    /// The start-up weight at each step: `2^−j` from step `2^j` on, the estimator's weight
+    /// once that is larger, `None` after the phase (1 s at 64 Hz: 64 steps) and without one;
+    /// a reset starts it again.
+    fn start_up_schedule<T: Scalar>() {
+        let c = |x: f64| Coef::<T>::from_f64(x).unwrap();
+        let k = StepCoefs::<T>::new(c(1.0 / 64.0), c(0.02));
+        let moving = [T::ONE.half(), T::ZERO, T::ZERO];
+        let accel = Some(([T::ZERO, T::ZERO, T::ONE], T::ONE));
+        let settings = BiasTracking {
+            start_up_s: Some(1.0),
+            ..BiasTracking::DEFAULT
+        };
+        let mut b = BiasTracker::<T>::new(settings).unwrap();
+        b.retime(&k);
+        assert_eq!(b.start_up_weight(&k), None);
+        for round in 0..2 {
+            for n in 1..=70u32 {
+                b.correct(moving, accel, &k);
+                let want = match n {
+                    1 => Some(AccWeight::ONE),
+                    2..=31 => Some(AccWeight::of(c(1.0 / (1u32 << n.ilog2()) as f64))),
+                    32..=63 => Some(AccWeight::of(c(1.0 / 32.0))),
+                    64 => Some(k.weight()),
+                    _ => None,
+                };
+                assert_eq!(b.start_up_weight(&k), want, "round {round}, step {n}");
+                assert_eq!(b.in_start_up(), n <= 64);
+            }
+            b.reset();
+        }
+        let mut off = BiasTracker::<T>::new(BiasTracking {
+            start_up_s: None,
+            ..settings
+        })
+        .unwrap();
+        off.retime(&k);
+        off.correct(moving, accel, &k);
+        assert_eq!(off.start_up_weight(&k), None);
+    }
+
+    #[test]
+    fn start_up_schedule_f64() {
+        start_up_schedule::<f64>();
+    }
+
+    #[test]
+    fn start_up_schedule_i16f16() {
+        start_up_schedule::<I16F16>();
     }
 }

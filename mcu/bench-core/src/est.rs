@@ -3,11 +3,11 @@
 //! The modes are the library's own list ([`Preset::ALL`], names from [`Preset::name`]); each
 //! estimator and its time step are `const` items evaluated by the compiler, so an image links
 //! the update of its preset and nothing else, and no floating point is needed to build them.
-use super::{check_steps, time_steps, Harness, Kind, Label, Prec, StepOut, Stepper, DT_S};
+use super::{check_steps, time_steps, Harness, Kind, Label, Prec, StepOut, Stepper, DT_S, N};
 use super::{TICKS, TICK_HZ};
 use core::hint::black_box;
 use inclino::presets::{self, Preset};
-use inclino::{ConfigError, Scalar, TickClock, TiltFilter, TimeStep};
+use inclino::{BiasConfig, BiasTracking, ConfigError, Scalar, TickClock, TiltFilter, TimeStep};
 
 /// The input sequence's constant time step, evaluated by the compiler.
 struct Dt<P>(P);
@@ -72,21 +72,36 @@ pub enum Clock {
     Ticks,
 }
 
-/// The region and checksum of one (type, preset) whose estimator is the constant `est`.
+/// Untimed passes of the sequence (0.9 s each) before the timed one, and checksummed before
+/// the last: enough for the preset's start-up phase to be over, so that the region times the
+/// steady state (the recommended preset's 3 s: four passes). Evaluated by the compiler.
+const fn warm_passes(preset: Preset) -> usize {
+    match preset.config().gyro_bias {
+        Some(BiasConfig::Tracking(BiasTracking {
+            start_up_s: Some(s),
+            ..
+        })) => (s / ((N - 1) as f64 * DT_S)) as usize + 1,
+        _ => 0,
+    }
+}
+
+/// The region and checksum of one (type, preset) whose estimator is the constant `est`,
+/// after `warm` untimed passes ([`warm_passes`]).
 #[inline(always)]
 fn one<P: Prec + Scalar, E: TiltFilter<P> + Copy, H: Harness>(
     h: &mut H,
     preset: Preset,
     est: Result<E, ConfigError>,
     clock: Clock,
+    warm: usize,
 ) {
     // The timer-fed variant is an image of its own: the report names its rows.
     let name = preset.name();
     match (est, Dt::<P>::STEP, Dt::<P>::CLOCK) {
         (Ok(e), Ok(dt), Ok(c)) => match clock {
             Clock::Constant => {
-                time_steps::<P, _, H>(h, Kind::Step, name, &mut Est { e, dt });
-                check_steps::<P, _, H>(h, name, &mut Est { e, dt }, 4);
+                time_steps::<P, _, H>(h, Kind::Step, name, &mut Est { e, dt }, warm);
+                check_steps::<P, _, H>(h, name, &mut Est { e, dt }, 4, warm);
             }
             Clock::Ticks => {
                 let mk = || Ticked {
@@ -95,13 +110,13 @@ fn one<P: Prec + Scalar, E: TiltFilter<P> + Copy, H: Harness>(
                     dt,
                     k: 0,
                 };
-                time_steps::<P, _, H>(h, Kind::Step, name, &mut mk());
-                check_steps::<P, _, H>(h, name, &mut mk(), 4);
+                time_steps::<P, _, H>(h, Kind::Step, name, &mut mk(), warm);
+                check_steps::<P, _, H>(h, name, &mut mk(), 4, warm);
             }
         },
         // A preset the type rejects: an empty region and checksum 0.
         _ => {
-            time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty);
+            time_steps::<P, _, H>(h, Kind::Step, name, &mut super::Empty, 0);
             h.checksum(
                 &Label {
                     kind: Kind::Step,
@@ -121,14 +136,40 @@ fn one<P: Prec + Scalar, E: TiltFilter<P> + Copy, H: Harness>(
 #[inline(always)]
 pub fn run<P: Prec + Scalar, H: Harness>(h: &mut H, preset: Preset, clock: Clock) {
     match preset {
-        Preset::Article => one::<P, _, H>(h, preset, const { presets::article::<P>() }, clock),
-        Preset::ArticleCotSec => {
-            one::<P, _, H>(h, preset, const { presets::article_cot_sec::<P>() }, clock)
-        }
-        Preset::Rotation => one::<P, _, H>(h, preset, const { presets::rotation::<P>() }, clock),
-        Preset::Tuned => one::<P, _, H>(h, preset, const { presets::tuned::<P>() }, clock),
-        Preset::Recommended => {
-            one::<P, _, H>(h, preset, const { presets::recommended::<P>() }, clock)
-        }
+        Preset::Article => one::<P, _, H>(
+            h,
+            preset,
+            const { presets::article::<P>() },
+            clock,
+            const { warm_passes(Preset::Article) },
+        ),
+        Preset::ArticleCotSec => one::<P, _, H>(
+            h,
+            preset,
+            const { presets::article_cot_sec::<P>() },
+            clock,
+            const { warm_passes(Preset::ArticleCotSec) },
+        ),
+        Preset::Rotation => one::<P, _, H>(
+            h,
+            preset,
+            const { presets::rotation::<P>() },
+            clock,
+            const { warm_passes(Preset::Rotation) },
+        ),
+        Preset::Tuned => one::<P, _, H>(
+            h,
+            preset,
+            const { presets::tuned::<P>() },
+            clock,
+            const { warm_passes(Preset::Tuned) },
+        ),
+        Preset::Recommended => one::<P, _, H>(
+            h,
+            preset,
+            const { presets::recommended::<P>() },
+            clock,
+            const { warm_passes(Preset::Recommended) },
+        ),
     }
 }

@@ -434,13 +434,30 @@ fn steps<P: Prec, S: Stepper<P>>(s: &mut S) {
     }
 }
 
-/// Times a stepper over the sequence after feeding it sample 0 untimed.
+/// Feeds a stepper the whole sequence `passes` times, untimed.
+fn warm_up<P: Prec, S: Stepper<P>>(s: &mut S, passes: usize) {
+    let mut p = 0;
+    while p < passes {
+        let mut i = 0;
+        while i < N {
+            let (a, g) = P::input(i);
+            black_box(s.step(a, g));
+            i += 1;
+        }
+        p += 1;
+    }
+}
+
+/// Times a stepper over the sequence after feeding it `warm` untimed passes of it and then
+/// sample 0 untimed.
 fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(
     h: &mut H,
     kind: Kind,
     mode: &'static str,
     s: &mut S,
+    warm: usize,
 ) {
+    warm_up::<P, S>(s, warm);
     let (a, g) = P::input(0);
     black_box(s.step(a, g));
     let l = Label {
@@ -452,17 +469,18 @@ fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(
     region(h, l, || steps::<P, S>(s));
 }
 
-/// Checksum of a fresh stepper's outputs over the whole sequence, untimed.
+/// Checksum of a fresh stepper's outputs over `warm + 1` passes of the sequence, untimed.
 fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(
     h: &mut H,
     mode: &'static str,
     s: &mut S,
     width: usize,
+    warm: usize,
 ) {
     let mut f = Fnv::new();
     let mut i = 0;
-    while i < N {
-        let (a, g) = P::input(i);
+    while i < N * (warm + 1) {
+        let (a, g) = P::input(i % N);
         let o = s.step(a, g);
         for v in &o.v[..width] {
             P::mix(*v, &mut f);
@@ -485,7 +503,7 @@ fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(
             kind: Kind::Step,
             precision: P::NAME,
             mode,
-            iters: N as u32,
+            iters: (N * (warm + 1)) as u32,
         },
         f.0,
     );
@@ -494,8 +512,8 @@ fn check_steps<P: Prec, S: Stepper<P>, H: Harness>(
 /// The empty-step baseline region, and the checksum of the inputs as read on the target (so
 /// every image links the same checksum and printing code: flash deltas are the filter's).
 fn base<P: Prec, H: Harness>(h: &mut H) {
-    time_steps::<P, _, H>(h, Kind::Baseline, "empty step", &mut Empty);
-    check_steps::<P, _, H>(h, "empty step", &mut Empty, 4);
+    time_steps::<P, _, H>(h, Kind::Baseline, "empty step", &mut Empty, 0);
+    check_steps::<P, _, H>(h, "empty step", &mut Empty, 4, 0);
 }
 
 /// Applies a generic function to the type of `$p`.

@@ -34,12 +34,12 @@ fn mahony_new() -> Peer<Mahony<f32>> {
 
 pub fn madgwick<H: Harness>(h: &mut H) {
     base::<f32, H>(h);
-    time_steps::<f32, _, H>(h, Kind::Step, "ahrs Madgwick IMU", &mut madgwick_new());
-    check_steps::<f32, _, H>(h, "ahrs Madgwick IMU", &mut madgwick_new(), 4);
+    time_steps::<f32, _, H>(h, Kind::Step, "ahrs Madgwick IMU", &mut madgwick_new(), 0);
+    check_steps::<f32, _, H>(h, "ahrs Madgwick IMU", &mut madgwick_new(), 4, 0);
 }
 
 pub fn mahony<H: Harness>(h: &mut H) {
     base::<f32, H>(h);
-    time_steps::<f32, _, H>(h, Kind::Step, "ahrs Mahony IMU", &mut mahony_new());
-    check_steps::<f32, _, H>(h, "ahrs Mahony IMU", &mut mahony_new(), 4);
+    time_steps::<f32, _, H>(h, Kind::Step, "ahrs Mahony IMU", &mut mahony_new(), 0);
+    check_steps::<f32, _, H>(h, "ahrs Mahony IMU", &mut mahony_new(), 4, 0);
 }

@@ -234,6 +234,7 @@ fn entry_points<T: Scalar>(s: &mut Src) {
                 motion_tau_after_rest_s: s.opt(),
                 max_bias_rad_s: s.f64(),
                 tilt_tau_at_rest_s: s.opt(),
+                start_up_s: s.opt(),
             }))
         } else {
             None
