@@ -22,7 +22,7 @@
 
 use crate::error::ConfigError;
 use crate::estimator::{with_sign, Mode, StepCoefs, Turn, UnitAcc};
-use crate::scalar::{map3, Coef, Scalar, Value};
+use crate::scalar::{map3, Coef, Format, Scalar, Value};
 
 /// How `RxGyro` and `RyGyro` are computed from the integrated angles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -84,7 +84,9 @@ impl Default for AxisMap {
 /// `(Racc + Rgyro·wGyro)/(1 + wGyro)` normalized), so that in fixed point a correction
 /// smaller than an LSB still moves the estimate. When the integrated angles do not change
 /// in a step (a zero rate), `Rgyro` is `Rest(n−1)` itself rather than its round trip
-/// through atan2 and sin/cos.
+/// through atan2 and sin/cos. In the 16-bit formats the sine and cosine of each integrated
+/// angle come from the angle-addition formulas instead of CORDIC's atan2 and sin/cos
+/// ([`Article::rgyro`]; the same angles, no angle formed).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Article<T: Scalar> {
     form: Form,
@@ -159,7 +161,10 @@ impl<T: Scalar> Article<T> {
     /// The article's steps 1–4 from `rest = Rest(n−1)`: `Rgyro`, the estimate of the gyro
     /// alone, from `rates = [RateAxz, RateAyz]` (rad/s, already mapped and averaged) over a
     /// step `dt`, or `None` when the fallback applies (`|RzEst(n−1)|`, or `|cos|` of an
-    /// integrated angle, below the threshold).
+    /// integrated angle, below the threshold). The sine and cosine of `Axz(n)` and `Ayz(n)`:
+    /// in floating point and the 32-bit formats those of the angle; in the 16-bit formats
+    /// `(RzEst, RxEst)/hypot` turned by `RateAxz·T` (likewise `Ayz`), with a Taylor
+    /// series for a step's small turn and one Newton step back to the unit circle.
     pub fn rgyro(&self, rest: [T; 3], rates: [T; 2], dt: Coef<T>) -> Option<[T; 3]> {
         let [rate_axz, rate_ayz] = rates;
         self.rgyro_turned(rest, [rate_axz.mul_coef(dt), rate_ayz.mul_coef(dt)])
@@ -172,12 +177,11 @@ impl<T: Scalar> Article<T> {
         if rz.abs_s() < thr {
             return None;
         }
-        // 1-2. Axz(n) = atan2(RxEst, RzEst) + RateAxz·T, likewise Ayz.
+        // 1-2. Axz(n) = atan2(RxEst, RzEst) + RateAxz·T, likewise Ayz: their sines and
+        //      cosines.
         let [d_axz, d_ayz] = increments;
-        let axz = T::atan2(rx, rz).add_s(d_axz);
-        let ayz = T::atan2(ry, rz).add_s(d_ayz);
-        let (s1, c1) = axz.sin_cos();
-        let (s2, c2) = ayz.sin_cos();
+        let (s1, c1) = sin_cos_turned(rx, rz, d_axz);
+        let (s2, c2) = sin_cos_turned(ry, rz, d_ayz);
         if c1.abs_s() < thr || c2.abs_s() < thr {
             return None;
         }
@@ -204,6 +208,56 @@ impl<T: Scalar> Article<T> {
         let gz = with_sign(radicand.sqrt(), rz);
         Some([gx, gy, gz])
     }
+}
+
+/// `(sin, cos)` of the angle `atan2(y, x) + d` (radians; `atan2(0, 0) = 0`). In floating
+/// point and in the 32-bit formats the angle itself and its sine and cosine (CORDIC in
+/// fixed point). In the 16-bit formats, where CORDIC's atan2 and sin/cos cost about as much
+/// as the rest of the step and round more, the same by the angle-addition formulas without
+/// forming the angle: `(cos a, sin a)` is `(x, y)/hypot(x, y)`, turned by `d`, with
+/// `sin d ≈ d − d³/6` and `cos d ≈ 1 − d²/2` while `|d| ≤ 1/8` (one step's turn up to
+/// 35 rad/s at 285 Hz; the omitted terms, at most `d⁴/24` = 1.0e-5, are below a quarter of
+/// an LSB of every 16-bit format), CORDIC's sin/cos of `d` beyond.
+#[inline]
+fn sin_cos_turned<T: Scalar>(y: T, x: T, d: T) -> (T, T) {
+    if !matches!(T::FORMAT, Format::Fixed { bits: ..=16, .. }) {
+        return T::atan2(y, x).add_s(d).sin_cos();
+    }
+    const fn value<T: Scalar>(x: f64) -> Value<T> {
+        match Value::from_f64(x) {
+            Some(v) => v,
+            None => Value::ZERO, // not reached: every format holds it
+        }
+    }
+    const fn coef<T: Scalar>(x: f64) -> Coef<T> {
+        match Coef::from_f64(x) {
+            Some(c) => c,
+            None => Coef::ZERO, // not reached
+        }
+    }
+    let (cos_a, sin_a) = match T::normalize2(x, y) {
+        Some(u) => u,
+        None => (T::ONE, T::ZERO),
+    };
+    let (sin_d, cos_d) = if d.abs_s() <= const { value::<T>(1.0 / 8.0) }.get() {
+        let d2 = d.mul_s(d);
+        (
+            d.sub_s(d.mul_s(d2).mul_coef(const { coef::<T>(1.0 / 6.0) })),
+            T::ONE.sub_s(d2.half()),
+        )
+    } else {
+        d.sin_cos()
+    };
+    // sin(a + d) = sin a·cos d + cos a·sin d, cos(a + d) = cos a·cos d − sin a·sin d.
+    let s = T::mul_sub(sin_a, cos_d, cos_a.neg_s(), sin_d);
+    let c = T::mul_sub(cos_a, cos_d, sin_a, sin_d);
+    // Back to the unit circle by a Newton step, `(s, c)·(3 − s² − c²)/2`: the form's
+    // formulas take the pair for a sine and a cosine (`RzGyro = √(1 − RxGyro² − RyGyro²)`),
+    // so that a magnitude off by `ε` (normalize2 rounds it up by about half an LSB) would
+    // tilt `Rgyro` by about `ε·tan` in every step, a drift of the integrated angle.
+    let m2 = T::mul_sub(s, s, c.neg_s(), c);
+    let f = T::ONE.add_s(T::ONE.sub_s(m2).half());
+    (s.mul_s(f), c.mul_s(f))
 }
 
 impl<T: Scalar> Mode<T> for Article<T> {
@@ -253,5 +307,53 @@ impl<T: Scalar> Mode<T> for Article<T> {
         };
         *rest = self.unit.settle(acc, base);
         fallback
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::{I3F13, I4F12, I6F10, I8F8};
+
+    /// The largest error of [`sin_cos_turned`] against `atan2(y, x) + d` in f64 of the same
+    /// (rounded) inputs, in LSB, over angles round the circle, radii from 0.1 to 1 and turns
+    /// on both sides of the Taylor bound.
+    fn worst_lsb<T: Scalar + fixed::traits::Fixed>() -> f64 {
+        let lsb = T::DELTA.to_num::<f64>();
+        let mut worst: f64 = 0.0;
+        for &d in &[0.0, 0.003, -0.007, 0.03, -0.06, 0.124, -0.2, 0.9, -3.0] {
+            for i in 0..720 {
+                let a = -core::f64::consts::PI + i as f64 * 0.00872;
+                let r = 0.1 + (i % 10) as f64 * 0.1;
+                let (y, x, dq) = (
+                    T::from_num(r * a.sin()),
+                    T::from_num(r * a.cos()),
+                    T::from_num(d),
+                );
+                let (s, c) = sin_cos_turned(y, x, dq);
+                let t = y.to_num::<f64>().atan2(x.to_num::<f64>()) + dq.to_num::<f64>();
+                let e = (s.to_num::<f64>() - t.sin())
+                    .abs()
+                    .max((c.to_num::<f64>() - t.cos()).abs());
+                worst = worst.max(e / lsb);
+            }
+        }
+        worst
+    }
+
+    /// Measured 1.61 (I8F8), 1.78 (I6F10), 1.66 (I4F12), 1.80 (I3F13) LSB. CORDIC's atan2
+    /// and sin/cos of the sum on the same inputs: 1.03–1.05 LSB in the first three (their
+    /// error does not depend on the magnitude; the estimator's drift does, which is what the
+    /// Newton step is for), and wrong in I3F13, whose ±4 does not hold `π + 3`.
+    #[test]
+    fn sin_cos_turned_within_two_lsb() {
+        for (name, worst) in [
+            ("I8F8", worst_lsb::<I8F8>()),
+            ("I6F10", worst_lsb::<I6F10>()),
+            ("I4F12", worst_lsb::<I4F12>()),
+            ("I3F13", worst_lsb::<I3F13>()),
+        ] {
+            assert!(worst <= 2.0, "{name}: {worst:.2} LSB");
+        }
     }
 }

@@ -434,22 +434,9 @@ fn steps<P: Prec, S: Stepper<P>>(s: &mut S) {
     }
 }
 
-/// Feeds a stepper the whole sequence `passes` times, untimed.
-fn warm_up<P: Prec, S: Stepper<P>>(s: &mut S, passes: usize) {
-    let mut p = 0;
-    while p < passes {
-        let mut i = 0;
-        while i < N {
-            let (a, g) = P::input(i);
-            black_box(s.step(a, g));
-            i += 1;
-        }
-        p += 1;
-    }
-}
-
 /// Times a stepper over the sequence after feeding it `warm` untimed passes of it and then
-/// sample 0 untimed.
+/// sample 0 untimed. The untimed passes run the timed loop's own code (one call site of
+/// sample 0, one `steps`), so that they add nothing to the image's flash.
 fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(
     h: &mut H,
     kind: Kind,
@@ -457,9 +444,16 @@ fn time_steps<P: Prec, S: Stepper<P>, H: Harness>(
     s: &mut S,
     warm: usize,
 ) {
-    warm_up::<P, S>(s, warm);
-    let (a, g) = P::input(0);
-    black_box(s.step(a, g));
+    let mut pass = 0;
+    loop {
+        let (a, g) = P::input(0);
+        black_box(s.step(a, g));
+        if pass == warm {
+            break;
+        }
+        steps::<P, S>(s);
+        pass += 1;
+    }
     let l = Label {
         kind,
         precision: P::NAME,
