@@ -545,7 +545,10 @@ fn markdown(c: &Ctx<'_>) -> Result<String, fmt::Error> {
         w,
         "`update` (sample 0 initialises the state, untimed), minus the same loop with an empty"
     )?;
-    writeln!(w, "step. One firmware image per type and preset of `inclino::presets`, its estimator and time step")?;
+    writeln!(w, "step. A preset with a start-up phase (the recommended preset's 3 s) is timed after untimed passes")?;
+    writeln!(w, "of the sequence until the phase is over (four of 0.9 s): its figure is the steady state, and its")?;
+    writeln!(w, "checksum covers every pass. One firmware image per type and preset of `inclino::presets`, its")?;
+    writeln!(w, "estimator and time step")?;
     writeln!(w, "built in `const` items (`TimeStep::from_seconds` of the sequence's period, evaluated by the")?;
     writeln!(w, "compiler). Flash and RAM are the growth of that image (`size`: text + data, data + bss) over the")?;
     writeln!(w, "base image of the same type (input table and harness, empty step): what the estimator adds.")?;
