@@ -213,16 +213,17 @@ impl<T: Scalar> Article<T> {
 /// `(sin, cos)` of the angle `atan2(y, x) + d` (radians; `atan2(0, 0) = 0`). In floating
 /// point and in the 32-bit formats the angle itself and its sine and cosine (CORDIC in
 /// fixed point). In the 16-bit formats, where CORDIC's atan2 and sin/cos cost about as much
-/// as the rest of the step and round more, the same by the angle-addition formulas without
-/// forming the angle: `(cos a, sin a)` is `(x, y)/hypot(x, y)`, turned by `d`, with
+/// as the rest of the step, the same by the angle-addition formulas without forming the
+/// angle: `(cos a, sin a)` is `(x, y)/hypot(x, y)`, turned by `d`, with
 /// `sin d ≈ d − d³/6` and `cos d ≈ 1 − d²/2` while `|d| ≤ 1/8` (one step's turn up to
 /// 35 rad/s at 285 Hz; the omitted terms, at most `d⁴/24` = 1.0e-5, are below a quarter of
 /// an LSB of every 16-bit format), CORDIC's sin/cos of `d` beyond.
 #[inline]
 fn sin_cos_turned<T: Scalar>(y: T, x: T, d: T) -> (T, T) {
-    if !matches!(T::FORMAT, Format::Fixed { bits: ..=16, .. }) {
-        return T::atan2(y, x).add_s(d).sin_cos();
-    }
+    let frac = match T::FORMAT {
+        Format::Fixed { bits: ..=16, frac } => frac,
+        _ => return T::atan2(y, x).add_s(d).sin_cos(),
+    };
     const fn value<T: Scalar>(x: f64) -> Value<T> {
         match Value::from_f64(x) {
             Some(v) => v,
@@ -248,16 +249,34 @@ fn sin_cos_turned<T: Scalar>(y: T, x: T, d: T) -> (T, T) {
     } else {
         d.sin_cos()
     };
+    let raw = |v: T| v.to_raw() as i16;
+    let (s, c) = turned_i16([raw(sin_a), raw(cos_a)], [raw(sin_d), raw(cos_d)], frac);
+    (T::from_raw(s.into()), T::from_raw(c.into()))
+}
+
+/// The unit pair `(sin a, cos a)` turned by `(sin d, cos d)` (raw QF, `frac` = F in 8..=13),
+/// then one Newton step back to the unit circle, `(s, c)·(3 − s² − c²)/2`: the form's
+/// formulas take the pair for a sine and a cosine (`RzGyro = √(1 − RxGyro² − RyGyro²)`),
+/// so that a magnitude off by `ε` (normalize2 rounds it up by about half an LSB) would
+/// tilt `Rgyro` by about `ε·tan` in every step, a drift of the integrated angle. Each
+/// product exact on the 16 × 16 → 32 kernel and rounded once, as the format's `mul_sub`
+/// and `mul_s` round it; no saturation: every input is within `1 + 2^−7` of the unit
+/// circle or below it, so every intermediate stays within ±1.03 (below `2^(15−F)`).
+#[inline]
+fn turned_i16(a: [i16; 2], d: [i16; 2], frac: u32) -> (i16, i16) {
+    use crate::qmath::mul::mul_i16_i16_i32 as mul;
+    let ([sin_a, cos_a], [sin_d, cos_d]) = (a, d);
+    let half = 1i32 << (frac - 1);
     // sin(a + d) = sin a·cos d + cos a·sin d, cos(a + d) = cos a·cos d − sin a·sin d.
-    let s = T::mul_sub(sin_a, cos_d, cos_a.neg_s(), sin_d);
-    let c = T::mul_sub(cos_a, cos_d, sin_a, sin_d);
-    // Back to the unit circle by a Newton step, `(s, c)·(3 − s² − c²)/2`: the form's
-    // formulas take the pair for a sine and a cosine (`RzGyro = √(1 − RxGyro² − RyGyro²)`),
-    // so that a magnitude off by `ε` (normalize2 rounds it up by about half an LSB) would
-    // tilt `Rgyro` by about `ε·tan` in every step, a drift of the integrated angle.
-    let m2 = T::mul_sub(s, s, c.neg_s(), c);
-    let f = T::ONE.add_s(T::ONE.sub_s(m2).half());
-    (s.mul_s(f), c.mul_s(f))
+    let s = ((mul(sin_a, cos_d) + mul(cos_a, sin_d) + half) >> frac) as i16;
+    let c = ((mul(cos_a, cos_d) - mul(sin_a, sin_d) + half) >> frac) as i16;
+    let m2 = ((mul(s, s) + mul(c, c) + half) >> frac) as i16;
+    let one = 1i16 << frac;
+    let f = one + ((one - m2) >> 1);
+    (
+        ((mul(s, f) + half) >> frac) as i16,
+        ((mul(c, f) + half) >> frac) as i16,
+    )
 }
 
 impl<T: Scalar> Mode<T> for Article<T> {
@@ -339,6 +358,47 @@ mod tests {
             }
         }
         worst
+    }
+
+    /// [`turned_i16`] gives the bits of the same steps in the format's saturating
+    /// operations (`mul_sub`, `mul_s`, `sub_s`, `half`, `add_s`): no intermediate saturates.
+    fn turned_matches_the_scalar_ops<T: Scalar + fixed::traits::Fixed>() {
+        let frac = T::FRAC_NBITS;
+        let mut n = 0;
+        for i in 0..4000 {
+            let a = -core::f64::consts::PI + i as f64 * 0.00157;
+            let d: f64 = [0.0, 0.004, -0.03, 0.12, -0.125, 0.7, -2.0][i % 7];
+            let (cos_a, sin_a) =
+                T::normalize2(T::from_num(a.cos() * 0.9), T::from_num(a.sin() * 0.9)).unwrap();
+            let (sin_d, cos_d) = if d.abs() <= 0.125 {
+                let dq = T::from_num(d);
+                let d2 = dq.mul_s(dq);
+                (
+                    dq.sub_s(dq.mul_s(d2).mul_coef(Coef::from_f64(1.0 / 6.0).unwrap())),
+                    T::ONE.sub_s(d2.half()),
+                )
+            } else {
+                T::from_num(d).sin_cos()
+            };
+            let s = T::mul_sub(sin_a, cos_d, cos_a.neg_s(), sin_d);
+            let c = T::mul_sub(cos_a, cos_d, sin_a, sin_d);
+            let m2 = T::mul_sub(s, s, c.neg_s(), c);
+            let f = T::ONE.add_s(T::ONE.sub_s(m2).half());
+            let want = (s.mul_s(f).to_raw(), c.mul_s(f).to_raw());
+            let raw = |v: T| v.to_raw() as i16;
+            let (gs, gc) = turned_i16([raw(sin_a), raw(cos_a)], [raw(sin_d), raw(cos_d)], frac);
+            assert_eq!((i64::from(gs), i64::from(gc)), want, "a {a}, d {d}");
+            n += 1;
+        }
+        assert_eq!(n, 4000);
+    }
+
+    #[test]
+    fn turned_i16_is_the_scalar_ops() {
+        turned_matches_the_scalar_ops::<I8F8>();
+        turned_matches_the_scalar_ops::<I6F10>();
+        turned_matches_the_scalar_ops::<I4F12>();
+        turned_matches_the_scalar_ops::<I3F13>();
     }
 
     /// Measured 1.61 (I8F8), 1.78 (I6F10), 1.66 (I4F12), 1.80 (I3F13) LSB. CORDIC's atan2
