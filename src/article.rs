@@ -364,7 +364,6 @@ mod tests {
     /// operations (`mul_sub`, `mul_s`, `sub_s`, `half`, `add_s`): no intermediate saturates.
     fn turned_matches_the_scalar_ops<T: Scalar + fixed::traits::Fixed>() {
         let frac = T::FRAC_NBITS;
-        let mut n = 0;
         for i in 0..4000 {
             let a = -core::f64::consts::PI + i as f64 * 0.00157;
             let d: f64 = [0.0, 0.004, -0.03, 0.12, -0.125, 0.7, -2.0][i % 7];
@@ -388,9 +387,7 @@ mod tests {
             let raw = |v: T| v.to_raw() as i16;
             let (gs, gc) = turned_i16([raw(sin_a), raw(cos_a)], [raw(sin_d), raw(cos_d)], frac);
             assert_eq!((i64::from(gs), i64::from(gc)), want, "a {a}, d {d}");
-            n += 1;
         }
-        assert_eq!(n, 4000);
     }
 
     #[test]

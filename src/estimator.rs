@@ -630,9 +630,13 @@ where
         // the start: the low-pass, whose state would start from the first sample, is
         // bypassed as at rest.
         let start_w = match rest_w {
-            None if B::STARTS_UP && gyro_ok => self.bias.start_up_weight(&self.k),
+            None if gyro_ok => self.bias.start_up_weight(&self.k),
             _ => None,
         };
+        // `B::STARTS_UP` is a constant, and `start_w` is `None` without a start-up phase: the
+        // test only spells that out for the compiler. Without it the AVR build keeps this
+        // `or` in an estimator without the phase (466 B of flash and 111 cycles per step in
+        // the I16F16 tuned image, measured).
         let sample_w = if B::STARTS_UP {
             rest_w.or(start_w)
         } else {
@@ -683,7 +687,7 @@ where
                 .step(&mut self.rest, rates, turn.as_ref(), vote, k),
             FALLBACK,
         );
-        if B::STARTS_UP && start_w.is_some() {
+        if start_w.is_some() {
             // The low-pass goes on from the estimate, not from the last sample.
             self.lowpass.reset(self.rest);
         }

@@ -72,15 +72,16 @@ pub enum Clock {
     Ticks,
 }
 
-/// Untimed passes of the sequence (0.9 s each) before the timed one, and checksummed before
-/// the last: enough for the preset's start-up phase to be over, so that the region times the
-/// steady state (the recommended preset's 3 s: four passes). Evaluated by the compiler.
+/// Untimed passes of the sequence (`N` samples, 0.9 s, each) before the timed one, and
+/// checksummed before the last: enough for the preset's start-up phase to be over, so that
+/// the region times the steady state (the recommended preset's 3 s: four passes). Evaluated
+/// by the compiler.
 const fn warm_passes(preset: Preset) -> usize {
     match preset.config().gyro_bias {
         Some(BiasConfig::Tracking(BiasTracking {
             start_up_s: Some(s),
             ..
-        })) => (s / ((N - 1) as f64 * DT_S)) as usize + 1,
+        })) => (s / (N as f64 * DT_S)) as usize + 1,
         _ => 0,
     }
 }
